@@ -1,0 +1,99 @@
+"""Reading cars and designs from TOML files (``[vehicle]`` and ``[design]`` tables)."""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import tomllib
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any, TypeVar
+
+from .errors import InputError
+from .params import Design, Vehicle
+
+T = TypeVar("T", Vehicle, Design)
+
+#: Top-level tables a rolldesign file may hold; a study adds its own to this set.
+KNOWN_TABLES = {"vehicle", "design", "tyre", "variables", "target", "constraint", "objective"}
+
+
+def suggest(name: str, valid: Iterable[str]) -> str:
+    """' (did you mean 'x'?)' for the nearest valid name, or a list of the valid names."""
+    valid = sorted(valid)
+    close = difflib.get_close_matches(name, valid, n=1, cutoff=0.6)
+    if close:
+        return f" (did you mean {close[0]!r}?)"
+    return f" (valid: {', '.join(valid)})"
+
+
+def check_keys(table: Mapping[str, Any], valid: Iterable[str], where: str) -> None:
+    """Reject any key of ``table`` that is not in ``valid``, suggesting the nearest one."""
+    valid = list(valid)
+    for key in table:
+        if key not in valid:
+            raise InputError(f"{where}: unknown key {key!r}{suggest(key, valid)}")
+
+
+def build(cls: type[T], table: Any, where: str) -> T:
+    """Construct a `Vehicle` or `Design` from a TOML table, with one-line errors."""
+    if not isinstance(table, Mapping):
+        raise InputError(f"[{where}] must be a table of key = value pairs, got {table!r}")
+    check_keys(table, cls.field_names(), f"[{where}]")
+    required = [f for f in cls.field_names() if f not in table and _is_required(cls, f)]
+    if required:
+        raise InputError(f"[{where}] is missing {required[0]!r} ({cls.field_info(required[0])['description']})")
+    return cls(**table)
+
+
+def _is_required(cls: type, name: str) -> bool:
+    f = next(f for f in dataclasses.fields(cls) if f.name == name)
+    return f.default is dataclasses.MISSING
+
+
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """Parse a TOML file; a missing file or bad syntax is an `InputError` naming the file."""
+    path = Path(path)
+    try:
+        with path.open("rb") as handle:
+            data = tomllib.load(handle)
+    except FileNotFoundError:
+        raise InputError(f"{path}: no such file") from None
+    except IsADirectoryError:
+        raise InputError(f"{path}: is a directory, expected a TOML file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{path}: not valid TOML ({exc})") from None
+    check_keys(data, KNOWN_TABLES, str(path))
+    return data
+
+
+def vehicle_and_design(data: Mapping[str, Any], source: str) -> tuple[Vehicle, Design]:
+    """The `Vehicle` and `Design` of a parsed file (both tables are required)."""
+    for table in ("vehicle", "design"):
+        if table not in data:
+            raise InputError(f"{source}: missing table [{table}]")
+    try:
+        return build(Vehicle, data["vehicle"], "vehicle"), build(Design, data["design"], "design")
+    except InputError as exc:
+        raise InputError(f"{source}: {exc}") from None
+
+
+def load(path: str | Path) -> tuple[Vehicle, Design]:
+    """Read a car and its roll design from a TOML file.
+
+    Parameters
+    ----------
+    path
+        A TOML file with tables ``[vehicle]`` and ``[design]`` whose keys are the field names of
+        `Vehicle` and `Design`. Values are SI numbers or unit strings (``"520 mm"``).
+
+    Returns
+    -------
+    (Vehicle, Design)
+
+    Raises
+    ------
+    InputError
+        Missing file or table, unknown key (with the nearest valid key), wrong unit, impossible value.
+    """
+    return vehicle_and_design(read_toml(path), str(path))

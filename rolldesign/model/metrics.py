@@ -1,0 +1,323 @@
+"""The metric registry and its evaluation: every quantity users read, target or constrain.
+
+Each `Metric` names one equation of the model modules and its units. All metrics are compiled into
+one CasADi `Function` of (vehicle, design, speed, lateral acceleration); `evaluate` calls it, the
+optimiser calls it symbolically, so the numbers and the gradients come from the same graph.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from functools import cache, lru_cache
+
+import casadi as ca
+import numpy as np
+
+from ..errors import InputError, RollInstabilityError
+from ..params import Design, Vehicle
+from ..units import to_si
+from . import cornering, geometry, handling
+from .symbols import design_values, symbols, vehicle_values
+
+
+@dataclass(frozen=True)
+class Metric:
+    """One evaluable quantity: its equation and its units (SI as computed, display for people)."""
+
+    name: str
+    unit: str
+    display: str
+    description: str
+    expression: Callable[..., object]  # (v, d, speed, lateral_acceleration) -> SX
+
+    @property
+    def needs_speed(self) -> bool:
+        """True when the value depends on the speed V."""
+        return _depends(self.name, symbols().speed)
+
+    @property
+    def needs_lateral_acceleration(self) -> bool:
+        """True when the value depends on the lateral acceleration a_y."""
+        return _depends(self.name, symbols().lateral_acceleration)
+
+
+def _m(name, unit, display, description, expression) -> Metric:
+    return Metric(name, unit, display, description, expression)
+
+
+PER_G = "N/(m/s**2)"
+GRADIENT = "rad/(m/s**2)"
+
+_REGISTRY: tuple[Metric, ...] = (
+    _m(
+        "roll_axis_height",
+        "m",
+        "mm",
+        "roll-axis height under the CG h_ra",
+        lambda v, d, V, a: geometry.roll_axis_height(v, d),
+    ),
+    _m("roll_arm", "m", "mm", "CG to roll axis h_s", lambda v, d, V, a: geometry.roll_arm(v, d)),
+    _m(
+        "roll_stiffness_total",
+        "N*m/rad",
+        "kN*m/rad",
+        "total roll stiffness K_phi",
+        lambda v, d, V, a: geometry.roll_stiffness_total(d),
+    ),
+    _m(
+        "roll_stiffness_split",
+        "",
+        "%",
+        "front share of roll stiffness",
+        lambda v, d, V, a: geometry.roll_stiffness_split(d),
+    ),
+    _m(
+        "effective_roll_stiffness",
+        "N*m/rad",
+        "kN*m/rad",
+        "K_phi - m_S g h_s (must be > 0)",
+        lambda v, d, V, a: geometry.effective_roll_stiffness(v, d),
+    ),
+    _m(
+        "roll_gradient",
+        GRADIENT,
+        "deg/g",
+        "roll angle per lateral acceleration",
+        lambda v, d, V, a: geometry.roll_gradient(v, d),
+    ),
+    _m(
+        "load_transfer_front",
+        PER_G,
+        "N/g",
+        "front load transfer per tyre, per a_y",
+        lambda v, d, V, a: geometry.load_transfer_front(v, d),
+    ),
+    _m(
+        "load_transfer_rear",
+        PER_G,
+        "N/g",
+        "rear load transfer per tyre, per a_y",
+        lambda v, d, V, a: geometry.load_transfer_rear(v, d),
+    ),
+    _m(
+        "load_transfer_distribution_front",
+        "",
+        "%",
+        "front share of lateral load transfer",
+        lambda v, d, V, a: geometry.load_transfer_distribution_front(v, d),
+    ),
+    _m(
+        "wheel_lift_lateral_acceleration_front",
+        "m/s**2",
+        "g",
+        "a_y at which the inner front tyre lifts",
+        lambda v, d, V, a: geometry.wheel_lift_lateral_acceleration_front(v, d),
+    ),
+    _m(
+        "wheel_lift_lateral_acceleration_rear",
+        "m/s**2",
+        "g",
+        "a_y at which the inner rear tyre lifts",
+        lambda v, d, V, a: geometry.wheel_lift_lateral_acceleration_rear(v, d),
+    ),
+    _m(
+        "stability_factor",
+        "s**2/m**2",
+        "s**2/m**2",
+        "stability factor A without roll",
+        lambda v, d, V, a: handling.stability_factor(v),
+    ),
+    _m(
+        "roll_stability_factor",
+        "s**2/m**2",
+        "s**2/m**2",
+        "roll contribution B",
+        lambda v, d, V, a: handling.roll_stability_factor(v, d),
+    ),
+    _m(
+        "equivalent_stability_factor",
+        "s**2/m**2",
+        "s**2/m**2",
+        "equivalent stability factor A' = A + B",
+        lambda v, d, V, a: handling.equivalent_stability_factor(v, d),
+    ),
+    _m(
+        "understeer_gradient",
+        GRADIENT,
+        "deg/g",
+        "understeer gradient A' l",
+        lambda v, d, V, a: handling.understeer_gradient(v, d),
+    ),
+    _m(
+        "characteristic_speed",
+        "m/s",
+        "km/h",
+        "characteristic speed sqrt(1/A') (understeer only)",
+        lambda v, d, V, a: handling.characteristic_speed(v, d),
+    ),
+    _m(
+        "critical_speed",
+        "m/s",
+        "km/h",
+        "critical speed sqrt(-1/A') (oversteer only)",
+        lambda v, d, V, a: handling.critical_speed(v, d),
+    ),
+    _m(
+        "yaw_rate_gain",
+        "1/s",
+        "1/s",
+        "steady yaw-rate gain r/delta",
+        lambda v, d, V, a: handling.yaw_rate_gain(v, d, V),
+    ),
+    _m(
+        "natural_frequency_squared",
+        "1/s**2",
+        "1/s**2",
+        "P'^2 of the equivalent 2-DOF model",
+        lambda v, d, V, a: handling.natural_frequency_squared(v, d, V),
+    ),
+    _m(
+        "natural_frequency",
+        "rad/s",
+        "Hz",
+        "yaw natural frequency omega_n'",
+        lambda v, d, V, a: handling.natural_frequency(v, d, V),
+    ),
+    _m("damping_ratio", "", "", "yaw damping ratio zeta'", lambda v, d, V, a: handling.damping_ratio(v, d, V)),
+    _m("roll_angle", "rad", "deg", "steady roll angle at a_y", lambda v, d, V, a: geometry.roll_angle(v, d, a)),
+    _m(
+        "steer_angle",
+        "rad",
+        "deg",
+        "road-wheel steer angle at a_y",
+        lambda v, d, V, a: cornering.steer_angle(v, d, V, a),
+    ),
+    _m(
+        "front_slip_angle",
+        "rad",
+        "deg",
+        "front tyre slip angle at a_y",
+        lambda v, d, V, a: cornering.front_slip_angle(v, d, a),
+    ),
+    _m(
+        "rear_slip_angle",
+        "rad",
+        "deg",
+        "rear tyre slip angle at a_y",
+        lambda v, d, V, a: cornering.rear_slip_angle(v, d, a),
+    ),
+    _m(
+        "side_slip_angle",
+        "rad",
+        "deg",
+        "body side slip at the roll axis at a_y",
+        lambda v, d, V, a: cornering.side_slip_angle(v, d, V, a),
+    ),
+    _m(
+        "inner_wheel_load_front",
+        "N",
+        "N",
+        "inner front tyre load at a_y",
+        lambda v, d, V, a: cornering.inner_wheel_load_front(v, d, a),
+    ),
+    _m(
+        "inner_wheel_load_rear",
+        "N",
+        "N",
+        "inner rear tyre load at a_y",
+        lambda v, d, V, a: cornering.inner_wheel_load_rear(v, d, a),
+    ),
+)
+
+#: Every metric by name, in display order.
+METRICS: dict[str, Metric] = {metric.name: metric for metric in _REGISTRY}
+
+#: Metrics that are defined only on one side of a sign change; `evaluate` leaves them out there.
+CONDITIONAL = {"characteristic_speed", "critical_speed"}
+
+
+@cache
+def expressions() -> dict[str, ca.SX]:
+    """SX expression of every metric in the model symbols (built once)."""
+    s = symbols()
+    return {
+        name: ca.SX(metric.expression(s.vehicle, s.design, s.speed, s.lateral_acceleration))
+        for name, metric in METRICS.items()
+    }
+
+
+def _depends(name: str, sym: ca.SX) -> bool:
+    return bool(ca.depends_on(expressions()[name], sym))
+
+
+@lru_cache(maxsize=1)
+def metrics_function() -> ca.Function:
+    """casadi.Function (vehicle, design, speed, lateral_acceleration) -> vector of all metrics."""
+    s = symbols()
+    return ca.Function(
+        "rolldesign_metrics",
+        [s.vehicle_vector, s.design_vector, s.speed, s.lateral_acceleration],
+        [ca.vertcat(*expressions().values())],
+        ["vehicle", "design", "speed", "lateral_acceleration"],
+        ["metrics"],
+    )
+
+
+def operating_point(speed: object, lateral_acceleration: object = 0.0) -> tuple[float, float]:
+    """Speed [m/s] (> 0) and lateral acceleration [m/s^2] from numbers or unit strings."""
+    speed = to_si(speed, "m/s", "speed")
+    if speed <= 0:
+        raise InputError(f"speed = {speed:g} m/s: expected a forward speed > 0")
+    return speed, to_si(lateral_acceleration, "m/s**2", "lateral_acceleration")
+
+
+def check_roll_stability(effective_roll_stiffness: float) -> None:
+    """Raise `RollInstabilityError` when K_phi - m_S g h_s <= 0 (section 2)."""
+    if not effective_roll_stiffness > 0:
+        raise RollInstabilityError(
+            f"design is statically unstable in roll: K_phi - m_S g h_s = {effective_roll_stiffness:.6g} N*m/rad, "
+            "expected > 0 (raise roll stiffness or roll centres)"
+        )
+
+
+def evaluate(vehicle: Vehicle, design: Design, speed: object, lateral_acceleration: object = 0.0) -> dict[str, float]:
+    """Every metric of the car at a speed (and steady lateral acceleration), SI.
+
+    Parameters
+    ----------
+    vehicle, design
+        The car and its roll design.
+    speed
+        Forward speed V [m/s] or a unit string ("100 km/h").
+    lateral_acceleration
+        Steady lateral acceleration a_y [m/s^2] or a unit string ("0.5 g"); only the per-a_y
+        quantities (roll angle, steer angle, slip angles, wheel loads) depend on it.
+
+    Returns
+    -------
+    dict
+        Metric name -> SI value (see `METRICS` for units). ``oscillatory_yaw_mode`` is 1.0 when the
+        equivalent 2-DOF model has an oscillatory yaw mode (P'^2 > 0) and 0.0 otherwise; then
+        ``natural_frequency`` and ``damping_ratio`` are NaN, documented as undefined.
+        ``characteristic_speed`` is present only for an understeering car, ``critical_speed`` only for
+        an oversteering one.
+
+    Raises
+    ------
+    RollInstabilityError
+        When the body is statically unstable in roll (K_phi <= m_S g h_s): no metric is meaningful.
+    """
+    speed, a_y = operating_point(speed, lateral_acceleration)
+    values = np.asarray(metrics_function()(vehicle_values(vehicle), design_values(design), speed, a_y)).ravel()
+    result = dict(zip(METRICS, values.tolist()))
+    check_roll_stability(result["effective_roll_stiffness"])
+    oscillatory = result["natural_frequency_squared"] > 0
+    result["oscillatory_yaw_mode"] = float(oscillatory)
+    if not oscillatory:
+        result["natural_frequency"] = result["damping_ratio"] = math.nan
+    for name in CONDITIONAL:
+        if not math.isfinite(result[name]):
+            del result[name]
+    return result

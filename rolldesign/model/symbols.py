@@ -1,0 +1,53 @@
+"""The symbolic parameters every model expression is written in.
+
+One CasADi SX scalar per `Vehicle` and `Design` field, plus the operating point (speed V and
+steady lateral acceleration a_y). Equations read them by field name (``v.cg_height``,
+``d.roll_stiffness_front``), so the same equation code also runs on plain floats or on any
+object with those attributes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from types import SimpleNamespace
+
+import casadi as ca
+
+from ..params import Design, Vehicle
+
+
+@dataclass(frozen=True)
+class Symbols:
+    """SX symbols: ``vehicle`` and ``design`` namespaces and their stacked vectors."""
+
+    vehicle: SimpleNamespace
+    design: SimpleNamespace
+    vehicle_vector: ca.SX
+    design_vector: ca.SX
+    speed: ca.SX
+    lateral_acceleration: ca.SX
+
+
+def _namespace(names: tuple[str, ...]) -> tuple[SimpleNamespace, ca.SX]:
+    syms = [ca.SX.sym(name) for name in names]
+    return SimpleNamespace(**dict(zip(names, syms))), ca.vertcat(*syms)
+
+
+@lru_cache(maxsize=1)
+def symbols() -> Symbols:
+    """The one set of model symbols (built once per process)."""
+    vehicle, vehicle_vector = _namespace(Vehicle.field_names())
+    design, design_vector = _namespace(Design.field_names())
+    speed, lateral_acceleration = ca.SX.sym("speed"), ca.SX.sym("lateral_acceleration")
+    return Symbols(vehicle, design, vehicle_vector, design_vector, speed, lateral_acceleration)
+
+
+def vehicle_values(vehicle: Vehicle) -> list[float]:
+    """Numeric values in the order of ``symbols().vehicle_vector``."""
+    return [getattr(vehicle, name) for name in Vehicle.field_names()]
+
+
+def design_values(design: Design) -> list[float]:
+    """Numeric values in the order of ``symbols().design_vector``."""
+    return [getattr(design, name) for name in Design.field_names()]

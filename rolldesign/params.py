@@ -1,0 +1,150 @@
+"""The car and its roll design as frozen, validated dataclasses (theory section 1).
+
+`Vehicle` holds what a roll design does not change; `Design` holds the quantities users
+optimise. Every field is SI. A field may be given as a number (SI) or as a unit string
+("65 kN*m/rad"); it is converted and checked on construction, so an existing object is
+always physically meaningful.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from .errors import InputError
+from .units import to_si
+
+_Check = tuple[Callable[[float], bool], str]
+
+POSITIVE: _Check = (lambda x: x > 0, "expected a value > 0")
+NON_NEGATIVE: _Check = (lambda x: x >= 0, "expected a value >= 0")
+ANY: _Check = (lambda x: True, "")
+
+
+def _quantity(unit: str, display: str, description: str, check: _Check = POSITIVE, **kw: Any) -> Any:
+    return field(metadata={"unit": unit, "display": display, "description": description, "check": check}, **kw)
+
+
+@dataclass(frozen=True)
+class _Validated:
+    """Convert every field to an SI float and check its admissible range."""
+
+    def __post_init__(self) -> None:
+        section = type(self).__name__.lower()
+        for f in dataclasses.fields(self):
+            value = to_si(getattr(self, f.name), f.metadata["unit"], f"{section}.{f.name}")
+            ok, expected = f.metadata["check"]
+            if not ok(value):
+                raise InputError(f"{section}.{f.name} = {value:g}: {expected}")
+            object.__setattr__(self, f.name, value)
+        self._check_consistency()
+
+    def _check_consistency(self) -> None:
+        pass
+
+    def replace(self, **changes: Any):
+        """A copy with some fields changed (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict[str, float]:
+        """Field name → SI value."""
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+
+    @classmethod
+    def field_names(cls) -> tuple[str, ...]:
+        return tuple(f.name for f in dataclasses.fields(cls))
+
+    @classmethod
+    def field_info(cls, name: str) -> dict[str, Any]:
+        """Unit, display unit, description of one field."""
+        return dict(next(f for f in dataclasses.fields(cls) if f.name == name).metadata)
+
+
+@dataclass(frozen=True)
+class Vehicle(_Validated):
+    """The fixed car (theory section 1). Stiffnesses are per tyre; all values SI."""
+
+    mass: float = _quantity("kg", "kg", "total vehicle mass m")
+    sprung_mass: float = _quantity("kg", "kg", "sprung (body) mass m_S, at most the total mass")
+    yaw_inertia: float = _quantity("kg*m**2", "kg*m**2", "yaw moment of inertia I of the whole vehicle")
+    roll_inertia: float = _quantity(
+        "kg*m**2", "kg*m**2", "roll moment of inertia I_phi of the sprung mass about the roll axis"
+    )
+    cg_to_front_axle: float = _quantity("m", "m", "CG to front axle l_f")
+    cg_to_rear_axle: float = _quantity("m", "m", "CG to rear axle l_r")
+    cg_height: float = _quantity("m", "mm", "sprung-mass CG height above ground h")
+    track_front: float = _quantity("m", "m", "front tread d_f")
+    track_rear: float = _quantity("m", "m", "rear tread d_r")
+    cornering_stiffness_front: float = _quantity("N/rad", "kN/rad", "front cornering stiffness K_f, per tyre")
+    cornering_stiffness_rear: float = _quantity("N/rad", "kN/rad", "rear cornering stiffness K_r, per tyre")
+    camber_stiffness_front: float = _quantity(
+        "N/rad", "kN/rad", "front camber-thrust coefficient K_cf, per tyre", NON_NEGATIVE
+    )
+    camber_stiffness_rear: float = _quantity(
+        "N/rad", "kN/rad", "rear camber-thrust coefficient K_cr, per tyre", NON_NEGATIVE
+    )
+    roll_damping: float = _quantity("N*m*s/rad", "N*m*s/rad", "equivalent roll damping C_phi", NON_NEGATIVE)
+    roll_yaw_product: float = _quantity("kg*m**2", "kg*m**2", "roll-yaw product of inertia I_xz", ANY, default=0.0)
+    compliance_steer_front: float = _quantity(
+        "rad/N", "rad/kN", "front lateral-force compliance steer c_f", NON_NEGATIVE, default=0.0
+    )
+    compliance_steer_rear: float = _quantity(
+        "rad/N", "rad/kN", "rear lateral-force compliance steer c_r", NON_NEGATIVE, default=0.0
+    )
+    gravity: float = _quantity("m/s**2", "m/s**2", "gravitational acceleration g", default=9.81)
+
+    def _check_consistency(self) -> None:
+        if self.sprung_mass > self.mass:
+            raise InputError(
+                f"vehicle.sprung_mass = {self.sprung_mass:g}: expected at most vehicle.mass = {self.mass:g}"
+            )
+
+    @property
+    def wheelbase(self) -> float:
+        """l = l_f + l_r [m]."""
+        return self.cg_to_front_axle + self.cg_to_rear_axle
+
+
+@dataclass(frozen=True)
+class Design(_Validated):
+    """The roll design (theory section 1): what rolldesign optimises. All values SI."""
+
+    roll_stiffness_front: float = _quantity(
+        "N*m/rad", "kN*m/rad", "front suspension roll stiffness K_phi_f", NON_NEGATIVE
+    )
+    roll_stiffness_rear: float = _quantity(
+        "N*m/rad", "kN*m/rad", "rear suspension roll stiffness K_phi_r", NON_NEGATIVE
+    )
+    roll_centre_height_front: float = _quantity("m", "mm", "front roll-centre height h_f above ground", ANY)
+    roll_centre_height_rear: float = _quantity("m", "mm", "rear roll-centre height h_r above ground", ANY)
+    camber_rate_front: float = _quantity(
+        "rad/rad", "deg/deg", "front camber change per body roll (+ = with the roll)", ANY, default=0.0
+    )
+    camber_rate_rear: float = _quantity(
+        "rad/rad", "deg/deg", "rear camber change per body roll (+ = with the roll)", ANY, default=0.0
+    )
+    roll_steer_front: float = _quantity(
+        "rad/rad", "deg/deg", "front roll steer per body roll (+ = leftward for + roll: oversteer)", ANY, default=0.0
+    )
+    roll_steer_rear: float = _quantity(
+        "rad/rad", "deg/deg", "rear roll steer per body roll (+ = leftward for + roll: understeer)", ANY, default=0.0
+    )
+
+    def _check_consistency(self) -> None:
+        if self.roll_stiffness_total <= 0:
+            raise InputError(
+                f"design.roll_stiffness_front + roll_stiffness_rear = {self.roll_stiffness_total:g}: "
+                "expected a total roll stiffness > 0"
+            )
+
+    @property
+    def roll_stiffness_total(self) -> float:
+        """K_phi = K_phi_f + K_phi_r [N m/rad]."""
+        return self.roll_stiffness_front + self.roll_stiffness_rear
+
+    @property
+    def roll_stiffness_split(self) -> float:
+        """lambda = K_phi_f / K_phi, the front share of the roll stiffness [-]."""
+        return self.roll_stiffness_front / self.roll_stiffness_total

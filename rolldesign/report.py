@@ -1,0 +1,70 @@
+"""Readable tables in display units, and JSON-safe dictionaries, for the CLI and scripts."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+from .model.metrics import METRICS
+from .params import Design
+from .units import convert
+
+
+def display_value(value: float, unit: str, display: str) -> float:
+    """``value`` (in ``unit``) expressed in the display unit."""
+    return value if unit == display else convert(value, unit or "dimensionless", display or "dimensionless")
+
+
+def format_number(value: float) -> str:
+    if not math.isfinite(value):
+        return "undefined"
+    return f"{value:.4g}" if abs(value) < 1e5 else f"{value:.4e}"
+
+
+def metric_rows(result: Mapping[str, float]) -> list[tuple[str, str, str, str]]:
+    """(name, value, display unit, description) for every metric in ``result``."""
+    rows = []
+    for name, metric in METRICS.items():
+        if name in result:
+            shown = display_value(result[name], metric.unit, metric.display)
+            rows.append((name, format_number(shown), metric.display, metric.description))
+    return rows
+
+
+def format_table(rows: list[tuple[str, ...]], header: tuple[str, ...] | None = None) -> str:
+    """Left-aligned text columns (the last column is free-form)."""
+    rows = [header, *rows] if header else rows
+    widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]) - 1)]
+    lines = ["  ".join(cell.ljust(w) for cell, w in zip(row, widths)) + "  " + row[-1] for row in rows]
+    return "\n".join(line.rstrip() for line in lines)
+
+
+def metrics_report(result: Mapping[str, float], speed: float, lateral_acceleration: float) -> str:
+    """The table `rolldesign evaluate` prints."""
+    a_y = convert(lateral_acceleration, "m/s**2", "g")
+    head = f"at V = {convert(speed, 'm/s', 'km/h'):.4g} km/h, a_y = {a_y:.3g} g"
+    text = [head, format_table(metric_rows(result), ("metric", "value", "unit", "meaning"))]
+    if not result.get("oscillatory_yaw_mode", 1.0):
+        text.append(
+            "note: no oscillatory yaw mode at this speed (P'^2 = "
+            f"{result['natural_frequency_squared']:.4g} 1/s^2 <= 0): natural frequency and damping are undefined"
+        )
+    return "\n".join(text)
+
+
+def design_rows(design: Design) -> list[tuple[str, str, str, str]]:
+    """(field, value, display unit, description) of a design, in display units."""
+    rows = []
+    for name in Design.field_names():
+        info = Design.field_info(name)
+        shown = display_value(getattr(design, name), info["unit"], info["display"])
+        rows.append((name, format_number(shown), info["display"], info["description"]))
+    return rows
+
+
+def json_safe(values: Mapping[str, float]) -> dict[str, float | None]:
+    """NaN/inf become None (JSON has no NaN)."""
+    return {
+        k: (v if isinstance(v, float) and math.isfinite(v) else None) if isinstance(v, float) else v
+        for k, v in values.items()
+    }

@@ -1,0 +1,77 @@
+"""Unit strings at the edges: pint turns "65 kN*m/rad", "520 mm" or "4 deg/g" into SI floats.
+
+Two conventions differ from pint's defaults, because they are what a chassis engineer means:
+
+- ``g`` standing alone is standard gravity (9.80665 m/s²), never the gram: "0.5 g", "4 deg/g".
+- ``Hz`` is cycles per second, so "1.1 Hz" converts to 2π·1.1 rad/s for an angular frequency
+  (pint's plain ``Hz`` is 1/s and would silently drop the 2π).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from functools import lru_cache
+
+import pint
+
+from .errors import InputError
+
+_STANDALONE_G = re.compile(r"(?<![A-Za-z_0-9.])g(?![A-Za-z_0-9])")
+_STANDALONE_HZ = re.compile(r"(?<![A-Za-z_0-9])Hz(?![A-Za-z_0-9])")
+
+
+def _engineering_units(text: str) -> str:
+    text = _STANDALONE_G.sub("g_n", text)
+    return _STANDALONE_HZ.sub("(cycle/s)", text)
+
+
+@lru_cache(maxsize=1)
+def registry() -> pint.UnitRegistry:
+    """The one unit registry of rolldesign (standalone ``g`` = standard gravity, ``Hz`` = cycle/s)."""
+    return pint.UnitRegistry(preprocessors=[_engineering_units], autoconvert_offset_to_baseunit=True)
+
+
+def _describe(unit: str) -> str:
+    dims = registry().Quantity(1.0, unit).dimensionality
+    return "a dimensionless number" if not dims else f"a quantity of dimension {dims}"
+
+
+def to_si(value: object, unit: str, field: str) -> float:
+    """Convert a number (already SI) or a unit string to a float in ``unit``.
+
+    Parameters
+    ----------
+    value
+        A finite int/float in SI, or a string such as ``"65 kN*m/rad"``.
+    unit
+        The SI unit the result is expressed in, as a pint expression (``"N*m/rad"``).
+    field
+        The name reported in the error message, e.g. ``"vehicle.mass"``.
+
+    Raises
+    ------
+    InputError
+        For booleans, non-numbers, unparsable strings, wrong dimensions and NaN/inf.
+    """
+    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+        raise InputError(f"{field} = {value!r}: expected a number (SI, {unit}) or a unit string")
+    if isinstance(value, str):
+        try:
+            quantity = registry().Quantity(value)
+        except Exception:  # pint raises several unrelated types for bad strings
+            raise InputError(f"{field} = {value!r}: not a number with a unit (e.g. '1.5 m', expected {unit})") from None
+        try:
+            number = float(quantity.to(unit).magnitude)
+        except pint.DimensionalityError:
+            raise InputError(f"{field} = {value!r}: wrong unit, expected {_describe(unit)} such as {unit!r}") from None
+    else:
+        number = float(value)
+    if not math.isfinite(number):
+        raise InputError(f"{field} = {value!r}: expected a finite number")
+    return number
+
+
+def convert(value: float, from_unit: str, to_unit: str) -> float:
+    """Convert a float between two units (e.g. SI to a display unit)."""
+    return float(registry().Quantity(value, from_unit).to(to_unit).magnitude)
