@@ -1,6 +1,16 @@
 """The symbolic roll-handling model: equations (geometry, handling, cornering, three_dof) and metrics."""
 
-from .metrics import METRICS, Metric, evaluate, expressions, metrics_function
+from .metrics import METRICS, CompiledModel, Metric, compiled_model, evaluate, expressions, model_for
 from .three_dof import StateSpace, state_space
 
-__all__ = ["METRICS", "Metric", "StateSpace", "evaluate", "expressions", "metrics_function", "state_space"]
+__all__ = [
+    "METRICS",
+    "CompiledModel",
+    "Metric",
+    "StateSpace",
+    "compiled_model",
+    "evaluate",
+    "expressions",
+    "model_for",
+    "state_space",
+]

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import cache, lru_cache
+from functools import cache
 
 import casadi as ca
 import numpy as np
@@ -252,17 +252,61 @@ def _depends(name: str, sym: ca.SX) -> bool:
     return bool(ca.depends_on(expressions()[name], sym))
 
 
-@lru_cache(maxsize=1)
-def metrics_function() -> ca.Function:
-    """casadi.Function (vehicle, design, speed, lateral_acceleration) -> vector of all metrics."""
+@dataclass(frozen=True)
+class CompiledModel:
+    """All metrics of one tyre model as one casadi.Function.
+
+    ``function(vehicle, design, speed, lateral_acceleration, tyre) -> metrics`` where ``metrics`` is
+    the vector of `names` (SI). The optimiser calls it with symbolic arguments, `evaluate` with numbers.
+    """
+
+    kind: str
+    names: tuple[str, ...]
+    function: ca.Function
+
+    def index(self, name: str) -> int:
+        return self.names.index(name)
+
+
+def tyre_kind(vehicle: Vehicle) -> str:
+    """Which tyre model describes this car ("linear": the per-tyre K, K_c of the `Vehicle`)."""
+    return "linear"
+
+
+def tyre_values(vehicle: Vehicle) -> list[float]:
+    """Numeric tyre parameters for the ``tyre`` input of `CompiledModel.function` (none for linear)."""
+    return []
+
+
+@cache
+def compiled_model(kind: str = "linear") -> CompiledModel:
+    """The `CompiledModel` of a tyre model kind (built once per process)."""
     s = symbols()
-    return ca.Function(
-        "rolldesign_metrics",
-        [s.vehicle_vector, s.design_vector, s.speed, s.lateral_acceleration],
-        [ca.vertcat(*expressions().values())],
-        ["vehicle", "design", "speed", "lateral_acceleration"],
-        ["metrics"],
+    tyre = ca.SX(0, 1)
+    exprs = expressions()
+    return CompiledModel(
+        kind,
+        tuple(exprs),
+        ca.Function(
+            "rolldesign_metrics",
+            [s.vehicle_vector, s.design_vector, s.speed, s.lateral_acceleration, tyre],
+            [ca.vertcat(*exprs.values())],
+            ["vehicle", "design", "speed", "lateral_acceleration", "tyre"],
+            ["metrics"],
+        ),
     )
+
+
+def model_for(vehicle: Vehicle) -> CompiledModel:
+    """The compiled model that describes ``vehicle`` (by its tyre model)."""
+    return compiled_model(tyre_kind(vehicle))
+
+
+def metric_values(vehicle: Vehicle, design: Design, speed: float, lateral_acceleration: float) -> dict[str, float]:
+    """Raw metric values (no checks, no flags): name -> SI float."""
+    model = model_for(vehicle)
+    args = (vehicle_values(vehicle), design_values(design), speed, lateral_acceleration, tyre_values(vehicle))
+    return dict(zip(model.names, np.asarray(model.function(*args)).ravel().tolist()))
 
 
 def operating_point(speed: object, lateral_acceleration: object = 0.0) -> tuple[float, float]:
@@ -310,8 +354,7 @@ def evaluate(vehicle: Vehicle, design: Design, speed: object, lateral_accelerati
         When the body is statically unstable in roll (K_phi <= m_S g h_s): no metric is meaningful.
     """
     speed, a_y = operating_point(speed, lateral_acceleration)
-    values = np.asarray(metrics_function()(vehicle_values(vehicle), design_values(design), speed, a_y)).ravel()
-    result = dict(zip(METRICS, values.tolist()))
+    result = metric_values(vehicle, design, speed, a_y)
     check_roll_stability(result["effective_roll_stiffness"])
     oscillatory = result["natural_frequency_squared"] > 0
     result["oscillatory_yaw_mode"] = float(oscillatory)
