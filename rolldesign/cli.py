@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Sequence
 
 from .errors import RolldesignError
 from .files import load
 from .model.metrics import evaluate, operating_point
+from .output import output_folder, save_figure, write_json
 from .report import json_safe, metrics_report
 
 
@@ -29,12 +31,47 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_optimize(args: argparse.Namespace) -> int:
+    from importlib.resources import files
+
+    from .optimize import load_study, optimize
+
+    path = args.study or str(files("rolldesign") / "examples" / "default_study.toml")
+    study = load_study(path)
+    folder = output_folder(args.out) if args.out else None
+    result = optimize(study, starts=args.starts, seed=args.seed, verbose=args.verbose)
+    data = result.to_dict()
+    if folder is not None:
+        from .optimize.figures import design_change_figure
+
+        write_json(folder / "result.json", data)
+        save_figure(design_change_figure(study, result), folder / "design_change.png", dpi=120)
+    if args.json:
+        print(json.dumps(data, indent=2, allow_nan=False))
+    else:
+        print(f"study: {path}")
+        print(result.report())
+        if folder is not None:
+            print(f"\nwrote {folder / 'result.json'} and {folder / 'design_change.png'}")
+    return 0 if result.success else 1
+
+
 def _quantity(text: str) -> float | str:
     """A command-line value: a plain number (SI) or a unit string."""
     try:
         return float(text)
     except ValueError:
         return text
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value} must be at least 1")
+    return value
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -52,6 +89,15 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ev.add_argument("--json", action="store_true", help="one JSON object of SI values instead of the table")
     ev.set_defaults(run=_cmd_evaluate)
+
+    op = commands.add_parser("optimize", help="solve a design study with IPOPT (default: the bundled study)")
+    op.add_argument("study", nargs="?", help="study TOML file (default: the bundled passenger-car study)")
+    op.add_argument("--json", action="store_true", help="print one JSON object (SI) instead of the report")
+    op.add_argument("--out", metavar="DIR", help="write result.json and figures to DIR")
+    op.add_argument("--verbose", action="store_true", help="show IPOPT's iteration log")
+    op.add_argument("--starts", type=_positive_int, default=1, help="number of starting points (multi-start)")
+    op.add_argument("--seed", type=int, default=0, help="seed of the multi-start points")
+    op.set_defaults(run=_cmd_optimize)
     return parser
 
 
@@ -62,6 +108,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except RolldesignError as exc:
         print(f"rolldesign {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # output piped into e.g. `head`: stop quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":

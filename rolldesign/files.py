@@ -15,7 +15,7 @@ from .params import Design, Vehicle
 T = TypeVar("T", Vehicle, Design)
 
 #: Top-level tables a rolldesign file may hold; a study adds its own to this set.
-KNOWN_TABLES = {"vehicle", "design", "tyre", "variables", "target", "constraint", "objective"}
+KNOWN_TABLES = {"car", "vehicle", "design", "tyre", "variables", "target", "constraint", "objective"}
 
 
 def suggest(name: str, valid: Iterable[str]) -> str:

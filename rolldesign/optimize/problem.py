@@ -1,0 +1,205 @@
+"""The NLP of a study, built once per structure from the model's CasADi expressions.
+
+Decision variables are the study's variables scaled to [0, 1] by their bounds. Everything numeric
+that a user changes between solves -- the car, the baseline design, variable bounds, target values,
+weights, operating points, constraint bounds -- enters as the NLP parameter vector ``p``, so a study
+with the same *structure* (which metrics, which variables) reuses the built IPOPT solver.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import ClassVar
+
+import casadi as ca
+
+from ..model.metrics import compiled_model
+from ..params import Design, Vehicle
+from .study import DERIVED_VARIABLES, VEHICLE_VARIABLES
+
+#: Guard: K_phi' >= ROLL_STABILITY_MARGIN * K_phi keeps the optimiser away from roll instability.
+ROLL_STABILITY_MARGIN = 0.05
+#: Guard: P'^2 >= this [1/s^2] wherever natural frequency or damping ratio is used (oscillatory yaw mode).
+MIN_NATURAL_FREQUENCY_SQUARED = 1e-2
+#: Metrics that exist only while the equivalent 2-DOF model has an oscillatory yaw mode.
+NEEDS_OSCILLATORY_YAW = {"natural_frequency", "damping_ratio"}
+
+
+@dataclass(frozen=True)
+class Structure:
+    """What the built solver depends on (everything else is a parameter)."""
+
+    kind: str
+    variables: tuple[str, ...]
+    targets: tuple[str, ...]
+    constraints: tuple[str, ...]
+    objective_metric: str | None
+    objective_sense: str
+
+    @property
+    def guards(self) -> tuple[tuple[str, int | None], ...]:
+        """Implicit constraints: ("roll", None) always; ("yaw", i) for each constraint or target i
+        (numbered targets first, then constraints) that reads a metric needing an oscillatory yaw mode."""
+        reads = (*self.targets, *self.constraints, *([self.objective_metric] if self.objective_metric else []))
+        return (("roll", None), *(("yaw", i) for i, name in enumerate(reads) if name in NEEDS_OSCILLATORY_YAW))
+
+
+class _Parameters:
+    """Named blocks of the NLP parameter vector."""
+
+    def __init__(self, sizes: dict[str, int]):
+        self.sizes = sizes
+        self.symbols = {name: ca.SX.sym(name, size) for name, size in sizes.items()}
+        self.vector = ca.vertcat(*self.symbols.values())
+
+    def __getitem__(self, name: str) -> ca.SX:
+        return self.symbols[name]
+
+    def pack(self, values: dict[str, list[float]]) -> list[float]:
+        out: list[float] = []
+        for name, size in self.sizes.items():
+            block = list(values[name])
+            if len(block) != size:
+                raise ValueError(f"parameter block {name}: {len(block)} values, expected {size}")
+            out.extend(block)
+        return out
+
+
+class Problem:
+    """The built NLP of one `Structure`: IPOPT solver, its elastic twin, and helper functions."""
+
+    builds: ClassVar[int] = 0  # how many problems were built in this process (tests check reuse)
+
+    def __init__(self, structure: Structure):
+        Problem.builds += 1
+        self.structure = structure
+        model = compiled_model(structure.kind)
+        self.model = model
+        n, nt, nc = len(structure.variables), len(structure.targets), len(structure.constraints)
+        reads = nt + nc + (1 if structure.objective_metric else 0)
+        self.params = P = _Parameters(
+            {
+                "vehicle": len(Vehicle.field_names()),
+                "tyre": model.function.size1_in(4),
+                "baseline": len(Design.field_names()),
+                "lower": n,
+                "upper": n,
+                "start": n,
+                "speed": reads,
+                "lateral_acceleration": reads,
+                "target_value": nt,
+                "target_weight": nt,
+                "target_scale": nt,
+                "constraint_scale": nc,
+                "change_weight": 1,
+                "objective_weight": 1,
+                "objective_scale": 1,
+            }
+        )
+        self.z = z = ca.SX.sym("z", n)
+        vehicle, design = self._car(z)
+        self.car = ca.Function("car", [z, P.vector], [vehicle, design], ["z", "p"], ["vehicle", "design"])
+
+        def metric(name: str, i: int) -> ca.SX:
+            out = model.function(vehicle, design, P["speed"][i], P["lateral_acceleration"][i], P["tyre"])
+            return out[model.index(name)]
+
+        target_values = [metric(name, i) for i, name in enumerate(structure.targets)]
+        constraint_values = [metric(name, nt + i) for i, name in enumerate(structure.constraints)]
+        residuals = [(value - P["target_value"][i]) / P["target_scale"][i] for i, value in enumerate(target_values)]
+        f = sum((P["target_weight"][i] * r**2 for i, r in enumerate(residuals)), ca.SX(0))
+        f += P["change_weight"] * ca.sumsqr(z - P["start"])
+        if structure.objective_metric:
+            sign = 1 if structure.objective_sense == "minimize" else -1
+            f += sign * P["objective_weight"] * metric(structure.objective_metric, nt + nc) / P["objective_scale"]
+        g = [value / P["constraint_scale"][i] for i, value in enumerate(constraint_values)]
+        self.guard_labels = []
+        for kind, i in structure.guards:
+            if kind == "roll":
+                stiffness = model.function(vehicle, design, 1.0, 0.0, P["tyre"])
+                ratio = (
+                    stiffness[model.index("effective_roll_stiffness")] / stiffness[model.index("roll_stiffness_total")]
+                )
+                g.append(ratio)
+                self.guard_labels.append(f"roll stability: K_phi' >= {ROLL_STABILITY_MARGIN:.0%} of K_phi")
+            else:
+                out = model.function(vehicle, design, P["speed"][i], 0.0, P["tyre"])
+                g.append(out[model.index("natural_frequency_squared")])
+                self.guard_labels.append("oscillatory yaw mode: P'^2 > 0")
+        self.f, self.g = f, ca.vertcat(*g)
+        self.n_constraints = nc
+        self.objective = ca.Function("objective", [z, P.vector], [f])
+        self.target_jacobian = ca.Function(
+            "target_jacobian", [z, P.vector], [ca.jacobian(ca.vertcat(*residuals), z) if residuals else ca.SX(0, n)]
+        )
+
+    def _car(self, z: ca.SX) -> tuple[ca.SX, ca.SX]:
+        """Vehicle and design vectors as expressions of the scaled variables z."""
+        P, names = self.params, self.structure.variables
+        value = {name: P["lower"][i] + (P["upper"][i] - P["lower"][i]) * z[i] for i, name in enumerate(names)}
+        design_names = Design.field_names()
+        design = {name: P["baseline"][i] for i, name in enumerate(design_names)}
+        design.update({name: value[name] for name in names if name in design})
+        if set(names) & set(DERIVED_VARIABLES):
+            front, rear = design["roll_stiffness_front"], design["roll_stiffness_rear"]
+            total = value.get("roll_stiffness_total", front + rear)
+            split = value.get("roll_stiffness_split", front / (front + rear))
+            design["roll_stiffness_front"], design["roll_stiffness_rear"] = total * split, total * (1 - split)
+        vehicle_names = Vehicle.field_names()
+        vehicle = [P["vehicle"][i] for i in range(len(vehicle_names))]
+        for name in set(names) & set(VEHICLE_VARIABLES):
+            vehicle[vehicle_names.index(name)] = value[name]
+        return ca.vertcat(*vehicle), ca.vertcat(*(design[name] for name in design_names))
+
+    def n_guards(self) -> int:
+        return len(self.guard_labels)
+
+    def guard_bounds(self) -> tuple[list[float], list[float]]:
+        lower = [
+            ROLL_STABILITY_MARGIN if label.startswith("roll") else MIN_NATURAL_FREQUENCY_SQUARED
+            for label in self.guard_labels
+        ]
+        return lower, [ca.inf] * len(lower)
+
+    def options(self, verbose: bool) -> dict:
+        return {
+            "ipopt.print_level": 5 if verbose else 0,
+            "ipopt.sb": "yes",
+            "print_time": int(verbose),
+            "ipopt.max_iter": 500,
+            "ipopt.tol": 1e-10,
+            "show_eval_warnings": False,
+        }
+
+    @cached_property
+    def solver(self) -> ca.Function:
+        return self._nlpsol(verbose=False)
+
+    @cached_property
+    def verbose_solver(self) -> ca.Function:
+        return self._nlpsol(verbose=True)
+
+    def _nlpsol(self, verbose: bool) -> ca.Function:
+        nlp = {"x": self.z, "p": self.params.vector, "f": self.f, "g": self.g}
+        return ca.nlpsol("rolldesign_study", "ipopt", nlp, self.options(verbose))
+
+    @cached_property
+    def elastic_solver(self) -> ca.Function:
+        """min sum(slack) s.t. lower <= g_i + s_lo_i - s_hi_i <= upper (guards stay hard)."""
+        nc = self.n_constraints
+        s_lo, s_hi = ca.SX.sym("s_lo", nc), ca.SX.sym("s_hi", nc)
+        g = ca.vertcat(self.g[:nc] + s_lo - s_hi, self.g[nc:])
+        f = ca.sum1(s_lo + s_hi) + 1e-6 * ca.sumsqr(self.z - self.params["start"])
+        nlp = {"x": ca.vertcat(self.z, s_lo, s_hi), "p": self.params.vector, "f": f, "g": g}
+        return ca.nlpsol("rolldesign_elastic", "ipopt", nlp, self.options(False))
+
+
+_PROBLEMS: dict[Structure, Problem] = {}
+
+
+def problem_for(structure: Structure) -> Problem:
+    """The built `Problem` of a structure (built on first use, then reused)."""
+    if structure not in _PROBLEMS:
+        _PROBLEMS[structure] = Problem(structure)
+    return _PROBLEMS[structure]

@@ -1,0 +1,204 @@
+"""What `optimize` returns: the design, tables of targets and constraints, and a readable report."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+
+from ..model.metrics import METRICS
+from ..params import Design, Vehicle
+from ..report import display_value, format_number, format_table
+from .study import OperatingPoint, variable_units
+
+
+def _shown(metric: str, value: float | None) -> str:
+    if value is None:
+        return "-"
+    info = METRICS[metric]
+    return format_number(display_value(value, info.unit, info.display))
+
+
+def _unit(metric: str) -> str:
+    return METRICS[metric].display
+
+
+@dataclass(frozen=True)
+class TargetResult:
+    """One target: requested and achieved values (SI), error = achieved - requested."""
+
+    metric: str
+    speed: float | None
+    lateral_acceleration: float | None
+    requested: float
+    achieved: float
+    baseline: float
+    weight: float
+
+    @property
+    def error(self) -> float:
+        return self.achieved - self.requested
+
+    def to_dict(self) -> dict:
+        return {**_clean(asdict(self)), "error": _finite(self.error)}
+
+
+@dataclass(frozen=True)
+class ConstraintResult:
+    """One constraint at the returned design (SI).
+
+    ``margin`` is the distance to the nearest bound (> 0 inside, < 0 violated); ``multiplier`` is
+    IPOPT's Lagrange multiplier in objective units per SI unit of the metric (CasADi sign convention:
+    > 0 when the upper bound is active, < 0 when the lower one is); d(objective)/d(bound) = -multiplier.
+    ``violation`` is the least violation the elastic problem found when the constraints conflict.
+    """
+
+    metric: str
+    speed: float | None
+    lateral_acceleration: float | None
+    min: float | None
+    max: float | None
+    value: float
+    baseline: float
+    margin: float
+    active: bool
+    multiplier: float
+    violation: float = 0.0
+
+    def to_dict(self) -> dict:
+        return _clean(asdict(self))
+
+
+def _finite(value):
+    return value if not isinstance(value, float) or math.isfinite(value) else None
+
+
+def _clean(values: dict) -> dict:
+    return {key: _finite(value) for key, value in values.items()}
+
+
+@dataclass(frozen=True)
+class Result:
+    """The outcome of `optimize`.
+
+    ``success`` is true only when IPOPT converged *and* every constraint holds on independent
+    re-evaluation. Otherwise ``design`` is the best design found (the least-violation design when the
+    constraints conflict), never an optimum: read ``message`` and ``conflicts``.
+    """
+
+    success: bool
+    status: str
+    message: str
+    vehicle: Vehicle
+    design: Design
+    baseline: Design
+    baseline_vehicle: Vehicle
+    variables: tuple[str, ...]
+    objective: float
+    targets: tuple[TargetResult, ...]
+    constraints: tuple[ConstraintResult, ...]
+    metrics_point: OperatingPoint
+    metrics_before: dict[str, float]
+    metrics_after: dict[str, float]
+    iterations: int
+    solve_time: float
+    starts: int = 1
+    starts_reached: int = 1
+    conflicts: tuple[ConstraintResult, ...] = ()
+    notes: tuple[str, ...] = field(default_factory=tuple)
+
+    def variable_value(self, name: str, which: str = "after") -> float:
+        vehicle, design = (self.vehicle, self.design) if which == "after" else (self.baseline_vehicle, self.baseline)
+        if name == "roll_damping":
+            return vehicle.roll_damping
+        return getattr(design, name)
+
+    def to_dict(self) -> dict:
+        """JSON-ready dictionary (SI values; NaN/inf become None)."""
+        return {
+            "success": self.success,
+            "status": self.status,
+            "message": self.message,
+            "design": self.design.to_dict(),
+            "baseline_design": self.baseline.to_dict(),
+            "variables": {
+                name: {"before": self.variable_value(name, "before"), "after": self.variable_value(name)}
+                for name in self.variables
+            },
+            "roll_damping": self.vehicle.roll_damping,
+            "objective": _finite(self.objective),
+            "metrics": {
+                "speed": self.metrics_point.speed,
+                "lateral_acceleration": self.metrics_point.lateral_acceleration,
+                "before": _clean(self.metrics_before),
+                "after": _clean(self.metrics_after),
+            },
+            "targets": [t.to_dict() for t in self.targets],
+            "constraints": [c.to_dict() for c in self.constraints],
+            "conflicts": [c.to_dict() for c in self.conflicts],
+            "notes": list(self.notes),
+            "iterations": self.iterations,
+            "solve_time": self.solve_time,
+            "starts": self.starts,
+            "starts_reached": self.starts_reached,
+        }
+
+    def report(self) -> str:
+        """A readable report in display units: outcome, targets, constraints, design before -> after."""
+        head = "SOLVED: all constraints hold" if self.success else "NOT SOLVED"
+        if self.success and any(note.startswith("targets not reached") for note in self.notes):
+            head += "; the targets are not all reached (see the notes)"
+        lines = [
+            f"{head} (IPOPT: {self.status}, {self.iterations} iterations, {self.solve_time * 1e3:.1f} ms"
+            + (f", {self.starts_reached}/{self.starts} starts reached the best" if self.starts > 1 else "")
+            + ")"
+        ]
+        if self.message:
+            lines.append(self.message)
+        if self.targets:
+            rows = [
+                (
+                    t.metric,
+                    OperatingPoint(t.speed, t.lateral_acceleration).label(),
+                    _shown(t.metric, t.requested),
+                    _shown(t.metric, t.baseline),
+                    _shown(t.metric, t.achieved),
+                    _shown(t.metric, t.error),
+                    _unit(t.metric),
+                )
+                for t in self.targets
+            ]
+            lines += [
+                "",
+                "Targets",
+                format_table(rows, ("metric", "at", "requested", "before", "achieved", "error", "unit")),
+            ]
+        if self.constraints:
+            rows = [
+                (
+                    c.metric,
+                    OperatingPoint(c.speed, c.lateral_acceleration).label(),
+                    _shown(c.metric, c.min),
+                    _shown(c.metric, c.max),
+                    _shown(c.metric, c.baseline),
+                    _shown(c.metric, c.value),
+                    _shown(c.metric, c.margin),
+                    "active" if c.active else "",
+                    _unit(c.metric),
+                )
+                for c in self.constraints
+            ]
+            lines += [
+                "",
+                "Constraints",
+                format_table(rows, ("metric", "at", "min", "max", "before", "after", "margin", "", "unit")),
+            ]
+        rows = []
+        for name in self.variables:
+            unit, display, _ = variable_units(name)
+            before = display_value(self.variable_value(name, "before"), unit, display)
+            after = display_value(self.variable_value(name), unit, display)
+            rows.append((name, format_number(before), format_number(after), display))
+        lines += ["", "Design", format_table(rows, ("variable", "before", "after", "unit"))]
+        for note in self.notes:
+            lines += ["", f"note: {note}"]
+        return "\n".join(lines)

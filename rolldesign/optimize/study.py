@@ -1,0 +1,349 @@
+"""A design study: the car, the baseline design, design variables, targets, constraints, objective.
+
+Everything is validated on construction and converted to SI, so a `Study` built in code and one read
+from a TOML file (`load_study`) are the same object. See the README ("Design studies") for the format.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..errors import InputError
+from ..files import build, check_keys, read_toml, suggest, vehicle_and_design
+from ..model.metrics import METRICS
+from ..params import Design, Vehicle
+from ..units import to_si
+
+#: Quantities a study can vary: every Design field, the derived roll-stiffness pair, and roll damping.
+DERIVED_VARIABLES = {
+    "roll_stiffness_total": ("N*m/rad", "kN*m/rad", "total roll stiffness K_phi = K_phi_f + K_phi_r"),
+    "roll_stiffness_split": ("", "%", "front share of roll stiffness K_phi_f / K_phi"),
+}
+VEHICLE_VARIABLES = ("roll_damping",)
+
+
+def variable_units(name: str) -> tuple[str, str, str]:
+    """(SI unit, display unit, description) of a design variable."""
+    if name in DERIVED_VARIABLES:
+        return DERIVED_VARIABLES[name]
+    info = (Vehicle if name in VEHICLE_VARIABLES else Design).field_info(name)
+    return info["unit"], info["display"], info["description"]
+
+
+def variable_names() -> tuple[str, ...]:
+    return (*Design.field_names(), *DERIVED_VARIABLES, *VEHICLE_VARIABLES)
+
+
+def baseline_value(name: str, vehicle: Vehicle, design: Design) -> float:
+    """The baseline value of a variable (derived ones from the design)."""
+    return getattr(vehicle if name in VEHICLE_VARIABLES else design, name)
+
+
+def _finite_positive_weight(value: object, where: str) -> float:
+    weight = to_si(value, "", where)
+    if weight < 0:
+        raise InputError(f"{where} = {weight:g}: expected a weight >= 0")
+    return weight
+
+
+@dataclass(frozen=True)
+class Variable:
+    """A design quantity the optimiser may move within [lower, upper] (SI or unit strings)."""
+
+    name: str
+    lower: float
+    upper: float
+
+    def __post_init__(self) -> None:
+        if self.name not in variable_names():
+            raise InputError(f"variables: {self.name!r} is not a design quantity{suggest(self.name, variable_names())}")
+        unit = variable_units(self.name)[0]
+        lower = to_si(self.lower, unit, f"variables.{self.name}[0]")
+        upper = to_si(self.upper, unit, f"variables.{self.name}[1]")
+        if not lower < upper:
+            raise InputError(f"variables.{self.name} = [{lower:g}, {upper:g}]: expected lower < upper")
+        admissible = {
+            "roll_stiffness_split": (0.0, 1.0),
+            "roll_stiffness_total": (0.0, math.inf),
+            "roll_stiffness_front": (0.0, math.inf),
+            "roll_stiffness_rear": (0.0, math.inf),
+            "roll_damping": (0.0, math.inf),
+        }.get(self.name)
+        if admissible and not (admissible[0] <= lower and upper <= admissible[1]):
+            raise InputError(
+                f"variables.{self.name} = [{lower:g}, {upper:g}]: expected bounds within "
+                f"[{admissible[0]:g}, {admissible[1]:g}]"
+            )
+        object.__setattr__(self, "lower", lower)
+        object.__setattr__(self, "upper", upper)
+
+    @property
+    def scale(self) -> float:
+        """upper - lower: the optimiser works in (value - lower) / scale, in [0, 1]."""
+        return self.upper - self.lower
+
+
+@dataclass(frozen=True)
+class OperatingPoint:
+    """Where a metric is read: speed [m/s] and steady lateral acceleration [m/s^2] (both optional)."""
+
+    speed: float | None = None
+    lateral_acceleration: float | None = None
+
+    def label(self) -> str:
+        from ..units import convert
+
+        parts = []
+        if self.speed is not None:
+            parts.append(f"{convert(self.speed, 'm/s', 'km/h'):.4g} km/h")
+        if self.lateral_acceleration is not None:
+            parts.append(f"{convert(self.lateral_acceleration, 'm/s**2', 'g'):.3g} g")
+        return ", ".join(parts)
+
+
+def _metric_and_point(metric: str, speed: object, lateral_acceleration: object, where: str) -> OperatingPoint:
+    if metric not in METRICS:
+        raise InputError(f"{where}: unknown metric {metric!r}{suggest(str(metric), METRICS)}")
+    info = METRICS[metric]
+    point_speed = None if speed is None else to_si(speed, "m/s", f"{where}.speed")
+    if point_speed is not None and point_speed <= 0:
+        raise InputError(f"{where}.speed = {point_speed:g}: expected a forward speed > 0")
+    a_y = (
+        None if lateral_acceleration is None else to_si(lateral_acceleration, "m/s**2", f"{where}.lateral_acceleration")
+    )
+    if info.needs_speed and point_speed is None:
+        raise InputError(f'{where}: metric {metric!r} depends on speed: give speed = (e.g. "100 km/h")')
+    if info.needs_lateral_acceleration and a_y is None:
+        raise InputError(
+            f'{where}: metric {metric!r} is read at a lateral acceleration: give lateral_acceleration = (e.g. "0.5 g")'
+        )
+    return OperatingPoint(point_speed, a_y)
+
+
+@dataclass(frozen=True)
+class Target:
+    """A least-squares target: weight * ((metric - value) / scale)^2 in the objective."""
+
+    metric: str
+    value: float
+    weight: float = 1.0
+    speed: float | None = None
+    lateral_acceleration: float | None = None
+    where: str = field(default="target", compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        point = _metric_and_point(self.metric, self.speed, self.lateral_acceleration, self.where)
+        object.__setattr__(self, "speed", point.speed)
+        object.__setattr__(self, "lateral_acceleration", point.lateral_acceleration)
+        object.__setattr__(self, "value", to_si(self.value, METRICS[self.metric].unit or "", f"{self.where}.value"))
+        object.__setattr__(self, "weight", _finite_positive_weight(self.weight, f"{self.where}.weight"))
+
+    @property
+    def point(self) -> OperatingPoint:
+        return OperatingPoint(self.speed, self.lateral_acceleration)
+
+
+@dataclass(frozen=True)
+class Constraint:
+    """min <= metric <= max at an operating point (either bound may be None)."""
+
+    metric: str
+    min: float | None = None
+    max: float | None = None
+    speed: float | None = None
+    lateral_acceleration: float | None = None
+    where: str = field(default="constraint", compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        point = _metric_and_point(self.metric, self.speed, self.lateral_acceleration, self.where)
+        object.__setattr__(self, "speed", point.speed)
+        object.__setattr__(self, "lateral_acceleration", point.lateral_acceleration)
+        unit = METRICS[self.metric].unit or ""
+        for bound in ("min", "max"):
+            value = getattr(self, bound)
+            if value is not None:
+                object.__setattr__(self, bound, to_si(value, unit, f"{self.where}.{bound}"))
+        if self.min is None and self.max is None:
+            raise InputError(f"{self.where} ({self.metric}): give min, max or both")
+        if self.min is not None and self.max is not None and self.min > self.max:
+            raise InputError(f"{self.where} ({self.metric}): min = {self.min:g} > max = {self.max:g}")
+
+    @property
+    def point(self) -> OperatingPoint:
+        return OperatingPoint(self.speed, self.lateral_acceleration)
+
+
+@dataclass(frozen=True)
+class Objective:
+    """Terms beyond the targets: change penalty, and optionally minimise or maximise one metric.
+
+    ``change_weight`` multiplies sum(((x - x_baseline) / (upper - lower))^2) over the variables.
+    ``metric`` with ``sense`` "minimize"/"maximize" adds weight * metric / |baseline metric|.
+    """
+
+    change_weight: float = 0.0
+    metric: str | None = None
+    sense: str = "minimize"
+    weight: float = 1.0
+    speed: float | None = None
+    lateral_acceleration: float | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(
+            self, "change_weight", _finite_positive_weight(self.change_weight, "objective.change_weight")
+        )
+        object.__setattr__(self, "weight", _finite_positive_weight(self.weight, "objective.weight"))
+        if self.sense not in ("minimize", "maximize"):
+            raise InputError(f"objective.sense = {self.sense!r}: expected 'minimize' or 'maximize'")
+        if self.metric is not None:
+            point = _metric_and_point(self.metric, self.speed, self.lateral_acceleration, f"objective.{self.sense}")
+            object.__setattr__(self, "speed", point.speed)
+            object.__setattr__(self, "lateral_acceleration", point.lateral_acceleration)
+
+    @property
+    def point(self) -> OperatingPoint:
+        return OperatingPoint(self.speed, self.lateral_acceleration)
+
+
+@dataclass(frozen=True)
+class Study:
+    """A complete design problem. ``design`` is the baseline and the starting point."""
+
+    vehicle: Vehicle
+    design: Design
+    variables: tuple[Variable, ...]
+    targets: tuple[Target, ...] = ()
+    constraints: tuple[Constraint, ...] = ()
+    objective: Objective = Objective()
+    name: str = "study"
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "variables", tuple(self.variables))
+        object.__setattr__(self, "targets", tuple(self.targets))
+        object.__setattr__(self, "constraints", tuple(self.constraints))
+        names = [v.name for v in self.variables]
+        if not names:
+            raise InputError("variables: the study varies nothing; list at least one design quantity")
+        if len(set(names)) != len(names):
+            raise InputError(f"variables: {next(n for n in names if names.count(n) > 1)!r} is listed twice")
+        derived = {"roll_stiffness_split", "roll_stiffness_total"} & set(names)
+        direct = {"roll_stiffness_front", "roll_stiffness_rear"} & set(names)
+        if derived and direct:
+            raise InputError(
+                f"variables: {sorted(derived)[0]!r} and {sorted(direct)[0]!r} both set the roll stiffnesses; "
+                "use either front/rear or total/split"
+            )
+        if (
+            not self.targets
+            and not self.constraints
+            and self.objective.metric is None
+            and not self.objective.change_weight
+        ):
+            raise InputError("study: nothing to optimise (no target, constraint or objective)")
+
+    def replace(self, **changes: Any) -> Study:
+        import dataclasses
+
+        return dataclasses.replace(self, **changes)
+
+
+def _table(value: Any, where: str) -> Mapping[str, Any]:
+    if not isinstance(value, Mapping):
+        raise InputError(f"{where} must be a table, got {value!r}")
+    return value
+
+
+def _array_of_tables(data: Mapping[str, Any], key: str) -> list[Mapping[str, Any]]:
+    items = data.get(key, [])
+    if not isinstance(items, list):
+        raise InputError(f"[[{key}]] must be an array of tables (write [[{key}]] for each entry)")
+    return [_table(item, f"[[{key}]] #{i + 1}") for i, item in enumerate(items)]
+
+
+_TARGET_KEYS = ("metric", "value", "weight", "speed", "lateral_acceleration")
+_CONSTRAINT_KEYS = ("metric", "min", "max", "speed", "lateral_acceleration")
+_OBJECTIVE_KEYS = ("change_weight", "minimize", "maximize", "weight", "speed", "lateral_acceleration")
+
+
+def study_from_dict(data: Mapping[str, Any], source: str = "study", base: Path | None = None) -> Study:
+    """Build a `Study` from parsed TOML (see `load_study`)."""
+    try:
+        vehicle, design = _car(data, source, base)
+        variables = []
+        for name, bounds in _table(data.get("variables", {}), "[variables]").items():
+            if not (isinstance(bounds, list) and len(bounds) == 2):
+                raise InputError(f"variables.{name} = {bounds!r}: expected [lower, upper]")
+            variables.append(Variable(name, *bounds))
+        targets = []
+        for i, item in enumerate(_array_of_tables(data, "target")):
+            where = f"target #{i + 1}"
+            check_keys(item, _TARGET_KEYS, where)
+            if "metric" not in item or "value" not in item:
+                raise InputError(f"{where}: needs metric = ... and value = ...")
+            targets.append(Target(**item, where=where))
+        constraints = []
+        for i, item in enumerate(_array_of_tables(data, "constraint")):
+            where = f"constraint #{i + 1}"
+            check_keys(item, _CONSTRAINT_KEYS, where)
+            if "metric" not in item:
+                raise InputError(f"{where}: needs metric = ...")
+            constraints.append(Constraint(**item, where=where))
+        objective = _objective(_table(data.get("objective", {}), "[objective]"))
+        return Study(
+            vehicle, design, tuple(variables), tuple(targets), tuple(constraints), objective, name=Path(source).stem
+        )
+    except InputError as exc:
+        raise InputError(f"{source}: {exc}") from None
+
+
+def _objective(table: Mapping[str, Any]) -> Objective:
+    check_keys(table, _OBJECTIVE_KEYS, "[objective]")
+    if "minimize" in table and "maximize" in table:
+        raise InputError("[objective]: give minimize or maximize, not both")
+    sense = "maximize" if "maximize" in table else "minimize"
+    return Objective(
+        change_weight=table.get("change_weight", 0.0),
+        metric=table.get(sense),
+        sense=sense,
+        weight=table.get("weight", 1.0),
+        speed=table.get("speed"),
+        lateral_acceleration=table.get("lateral_acceleration"),
+    )
+
+
+def _car(data: Mapping[str, Any], source: str, base: Path | None) -> tuple[Vehicle, Design]:
+    """[vehicle] and [design] from the study, or from the file named by ``car = "..."``."""
+    if "car" not in data:
+        return vehicle_and_design(data, source)
+    car_path = Path(data["car"])
+    if base is not None and not car_path.is_absolute():
+        car_path = base / car_path
+    car = read_toml(car_path)
+    if "vehicle" in data:
+        raise InputError("give the vehicle either in [vehicle] or through car = ..., not both")
+    vehicle, design = vehicle_and_design(car, str(car_path))
+    if "design" in data:
+        design = build(Design, {**design.to_dict(), **_table(data["design"], "[design]")}, "design")
+    return vehicle, design
+
+
+def load_study(path: str | Path) -> Study:
+    """Read a study TOML file.
+
+    The file holds ``[vehicle]`` and ``[design]`` (or ``car = "file.toml"`` naming a car file, whose
+    design a ``[design]`` table may partly override), ``[variables]`` (name = [lower, upper]),
+    ``[[target]]`` and ``[[constraint]]`` entries and an optional ``[objective]``.
+
+    Raises
+    ------
+    InputError
+        Unknown metric or variable (with the nearest valid name), lower > upper, a speed-dependent
+        metric without speed, wrong units, impossible values.
+    """
+    path = Path(path)
+    data = read_toml(path)
+    return study_from_dict(data, str(path), path.parent)

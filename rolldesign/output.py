@@ -1,0 +1,56 @@
+"""Files written by rolldesign appear whole or not at all (temp file in the same folder + os.replace)."""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from .errors import InputError
+
+
+def output_folder(path: str | Path) -> Path:
+    """Create ``path`` (and parents); an existing non-folder is an `InputError`."""
+    folder = Path(path)
+    if folder.exists() and not folder.is_dir():
+        raise InputError(f"--out {folder}: exists and is not a folder")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"--out {folder}: cannot create folder ({exc.strerror})") from None
+    return folder
+
+
+def write_atomic(path: str | Path, data: bytes | str) -> Path:
+    """Write ``data`` to ``path`` atomically."""
+    path = Path(path)
+    payload = data.encode("utf-8") if isinstance(data, str) else data
+    handle, temp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(handle, "wb") as file:
+            file.write(payload)
+        os.replace(temp, path)
+    except BaseException:
+        Path(temp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def write_json(path: str | Path, value: Any) -> Path:
+    """JSON (NaN-free: callers pass JSON-safe values) written atomically."""
+    return write_atomic(path, json.dumps(value, indent=2, allow_nan=False) + "\n")
+
+
+def save_figure(figure, path: str | Path, **kwargs: Any) -> Path:
+    """Save a matplotlib figure atomically (format from the suffix) and close it."""
+    import io
+
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format=path.suffix.lstrip("."), bbox_inches="tight", **kwargs)
+    plt.close(figure)
+    return write_atomic(path, buffer.getvalue())
