@@ -1,25 +1,34 @@
 """rolldesign: design a car's roll behaviour (roll stiffness split, roll centres, camber and roll steer).
 
-Theory: ``shared/theory/roll-handling.md`` (M. Abe, Vehicle Handling Dynamics, ch. 6), summarised in
-the README. Everything is SI; unit strings ("65 kN*m/rad") are accepted at the edges.
+Theory: ``docs/theory.md`` (M. Abe, Vehicle Handling Dynamics, ch. 6). Everything is SI; unit
+strings ("65 kN*m/rad") are accepted at the edges.
 """
 
 from .errors import InputError, RolldesignError, RollInstabilityError
 from .files import load
 from .model import METRICS, StateSpace, evaluate, state_space
+from .optimize import Constraint, Objective, Result, Study, Target, Variable, load_study, optimize
 from .params import Design, Vehicle
 
 __version__ = "0.1.0"
 
 __all__ = [
     "METRICS",
+    "Constraint",
     "Design",
     "InputError",
+    "Objective",
+    "Result",
     "RollInstabilityError",
     "RolldesignError",
     "StateSpace",
+    "Study",
+    "Target",
+    "Variable",
     "Vehicle",
     "evaluate",
     "load",
+    "load_study",
+    "optimize",
     "state_space",
 ]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -46,8 +47,14 @@ def _reads(study: Study) -> list[tuple[str, OperatingPoint]]:
     return items
 
 
+@lru_cache(maxsize=512)
+def _evaluated(vehicle: Vehicle, design: Design, speed: float, lateral_acceleration: float) -> dict[str, float]:
+    """`evaluate`, memoised: a solve reads the same design at the same points several times."""
+    return evaluate(vehicle, design, speed, lateral_acceleration)
+
+
 def _at(vehicle: Vehicle, design: Design, metric: str, point: OperatingPoint) -> float:
-    return evaluate(vehicle, design, point.speed or DEFAULT_SPEED, point.lateral_acceleration or 0.0)[metric]
+    return _evaluated(vehicle, design, point.speed or DEFAULT_SPEED, point.lateral_acceleration or 0.0)[metric]
 
 
 def _scale(*candidates: float | None) -> float:
@@ -291,8 +298,8 @@ def _result(
         message = "IPOPT converged but a constraint fails on re-evaluation: the design is not feasible"
     notes = _target_notes(study, problem, numbers, z, targets)
     point = _report_point(study)
-    before = evaluate(study.vehicle, study.design, point.speed, point.lateral_acceleration)
-    after = evaluate(vehicle, design, point.speed, point.lateral_acceleration)
+    before = dict(_evaluated(study.vehicle, study.design, point.speed, point.lateral_acceleration))
+    after = dict(_evaluated(vehicle, design, point.speed, point.lateral_acceleration))
     return Result(
         success=success,
         status=run.status,
