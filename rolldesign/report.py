@@ -4,15 +4,22 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from functools import cache
 
 from .model.metrics import METRICS
 from .params import Design
 from .units import convert
 
 
+@cache
+def display_factor(unit: str, display: str) -> float:
+    """Multiplier from ``unit`` to the display unit (every display unit here is a pure scale)."""
+    return 1.0 if unit == display else convert(1.0, unit or "dimensionless", display or "dimensionless")
+
+
 def display_value(value: float, unit: str, display: str) -> float:
-    """``value`` (in ``unit``) expressed in the display unit."""
-    return value if unit == display else convert(value, unit or "dimensionless", display or "dimensionless")
+    """``value`` (in ``unit``) expressed in the display unit (works on numpy arrays too)."""
+    return value * display_factor(unit, display)
 
 
 def format_number(value: float) -> str:

@@ -191,3 +191,22 @@ def test_result_to_dict_has_the_documented_keys():
     assert {"requested", "achieved", "error"} <= set(data["targets"][0])
     assert {"min", "max", "value", "margin", "active", "multiplier"} <= set(data["constraints"][0])
     assert math.isfinite(data["solve_time"]) and data["iterations"] == result.iterations
+
+
+def test_post_optimal_sensitivities_match_finite_differences_of_resolves():
+    study = load_study(STUDIES / "minimum_change_roll_cap.toml")
+    base = optimize(study)
+    cap = study.constraints[0]
+    cost = next(r for r in base.requirement_sensitivities if r.requirement == "max roll_gradient")
+    h = 1e-4 * cap.max
+    moved = optimize(study.replace(constraints=(Constraint("roll_gradient", max=cap.max + h), *study.constraints[1:])))
+    assert cost.derivative == pytest.approx((moved.objective - base.objective) / h, rel=1e-3)
+    assert cost.derivative < 0  # relaxing the cap lowers the change needed
+
+    targets = load_study(DEFAULT)
+    base = optimize(targets)
+    first = targets.targets[0]
+    cost = next(r for r in base.requirement_sensitivities if r.requirement == "target understeer_gradient")
+    h = 1e-4 * first.value
+    moved = optimize(targets.replace(targets=(Target(first.metric, first.value + h), *targets.targets[1:])))
+    assert cost.derivative == pytest.approx((moved.objective - base.objective) / h, rel=2e-2)

@@ -56,6 +56,15 @@ class _Parameters:
     def __getitem__(self, name: str) -> ca.SX:
         return self.symbols[name]
 
+    def block(self, vector, name: str):
+        """The entries of block ``name`` in a numeric parameter-sized vector."""
+        start = 0
+        for key, size in self.sizes.items():
+            if key == name:
+                return vector[start : start + size]
+            start += size
+        raise KeyError(name)
+
     def pack(self, values: dict[str, list[float]]) -> list[float]:
         out: list[float] = []
         for name, size in self.sizes.items():

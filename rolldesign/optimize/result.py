@@ -68,6 +68,24 @@ class ConstraintResult:
         return _clean(asdict(self))
 
 
+@dataclass(frozen=True)
+class RequirementSensitivity:
+    """Post-optimal sensitivity of the objective to one requirement (target value or bound).
+
+    ``derivative`` = d(objective*)/d(requirement) in objective units per SI unit (from IPOPT's
+    multipliers); ``per_percent`` = the objective change for a 1 % change of the requirement's scale,
+    the number to rank requirements by cost.
+    """
+
+    requirement: str
+    value: float
+    derivative: float
+    per_percent: float
+
+    def to_dict(self) -> dict:
+        return _clean(asdict(self))
+
+
 def _finite(value):
     return value if not isinstance(value, float) or math.isfinite(value) else None
 
@@ -105,12 +123,20 @@ class Result:
     starts_reached: int = 1
     conflicts: tuple[ConstraintResult, ...] = ()
     notes: tuple[str, ...] = field(default_factory=tuple)
+    requirement_sensitivities: tuple[RequirementSensitivity, ...] = ()
 
     def variable_value(self, name: str, which: str = "after") -> float:
         vehicle, design = (self.vehicle, self.design) if which == "after" else (self.baseline_vehicle, self.baseline)
         if name == "roll_damping":
             return vehicle.roll_damping
         return getattr(design, name)
+
+    def metric_at(self, metric: str, point: OperatingPoint) -> float:
+        """A metric of the returned design at an operating point (SI)."""
+        from ..model.metrics import evaluate
+
+        speed = point.speed if point.speed is not None else self.metrics_point.speed
+        return evaluate(self.vehicle, self.design, speed, point.lateral_acceleration or 0.0)[metric]
 
     def to_dict(self) -> dict:
         """JSON-ready dictionary (SI values; NaN/inf become None)."""
@@ -136,6 +162,7 @@ class Result:
             "constraints": [c.to_dict() for c in self.constraints],
             "conflicts": [c.to_dict() for c in self.conflicts],
             "notes": list(self.notes),
+            "requirement_sensitivities": [r.to_dict() for r in self.requirement_sensitivities],
             "iterations": self.iterations,
             "solve_time": self.solve_time,
             "starts": self.starts,
@@ -199,6 +226,14 @@ class Result:
             after = display_value(self.variable_value(name), unit, display)
             rows.append((name, format_number(before), format_number(after), display))
         lines += ["", "Design", format_table(rows, ("variable", "before", "after", "unit"))]
+        costly = [r for r in self.requirement_sensitivities if abs(r.per_percent) > 1e-12][:6]
+        if costly:
+            rows = [(r.requirement, f"{r.per_percent:+.3g}") for r in costly]
+            lines += [
+                "",
+                "What the requirements cost (objective change if each moves by 1 % of its scale)",
+                format_table(rows, ("requirement", "d objective")),
+            ]
         for note in self.notes:
             lines += ["", f"note: {note}"]
         return "\n".join(lines)

@@ -9,13 +9,13 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..errors import RolldesignError
+from ..errors import InputError, RolldesignError
 from ..model.metrics import METRICS, evaluate, tyre_kind, tyre_values
 from ..model.symbols import design_values, vehicle_values
 from ..params import Design, Vehicle
 from ..units import convert
 from .problem import Problem, Structure, problem_for
-from .result import ConstraintResult, Result, TargetResult
+from .result import ConstraintResult, RequirementSensitivity, Result, TargetResult
 from .study import Constraint, OperatingPoint, Study, Target, baseline_value
 
 #: Relative tolerance (of each constraint's scale) within which a re-evaluated constraint counts as met.
@@ -120,6 +120,12 @@ def _decode(problem: Problem, z: np.ndarray, numbers: _Numbers) -> tuple[Vehicle
     return vehicle, design
 
 
+def _scaled(study: Study, result: Result) -> np.ndarray:
+    """A result's variable values as the scaled decision vector of ``study``."""
+    z = [(result.variable_value(v.name) - v.lower) / v.scale for v in study.variables]
+    return np.clip(z, 0.0, 1.0)
+
+
 def _latin_hypercube(n_points: int, dims: int, seed: int | None) -> np.ndarray:
     rng = np.random.default_rng(seed)
     cells = np.array([rng.permutation(n_points) for _ in range(dims)]).T
@@ -131,6 +137,8 @@ class _Solve:
     z: np.ndarray
     objective: float
     lam_g: np.ndarray
+    lam_p: np.ndarray
+    lam_x: np.ndarray
     status: str
     converged: bool
     iterations: int
@@ -149,6 +157,8 @@ def _run(problem: Problem, numbers: _Numbers, z0: np.ndarray, verbose: bool) -> 
         z,
         float(out["f"]),
         np.asarray(out["lam_g"]).ravel(),
+        np.asarray(out["lam_p"]).ravel(),
+        np.asarray(out["lam_x"]).ravel(),
         stats["return_status"],
         bool(stats["success"]),
         int(stats["iter_count"]),
@@ -156,7 +166,9 @@ def _run(problem: Problem, numbers: _Numbers, z0: np.ndarray, verbose: bool) -> 
     )
 
 
-def optimize(study: Study, starts: int = 1, seed: int | None = 0, verbose: bool = False) -> Result:
+def optimize(
+    study: Study, starts: int = 1, seed: int | None = 0, verbose: bool = False, initial: Result | None = None
+) -> Result:
     """Solve a design study with IPOPT.
 
     Parameters
@@ -170,6 +182,9 @@ def optimize(study: Study, starts: int = 1, seed: int | None = 0, verbose: bool 
         Seed of the starting points.
     verbose
         Print IPOPT's iteration log.
+    initial
+        Start from this earlier result's design instead of the baseline (a warm start along a
+        continuation, e.g. a Pareto front). The change penalty still measures from the baseline.
 
     Returns
     -------
@@ -177,12 +192,10 @@ def optimize(study: Study, starts: int = 1, seed: int | None = 0, verbose: bool 
         ``success`` only when IPOPT converged and every constraint holds on re-evaluation.
     """
     if starts < 1:
-        from ..errors import InputError
-
         raise InputError(f"starts = {starts}: expected at least 1")
     problem = problem_for(structure_of(study))
     numbers = _numbers(study, problem)
-    points = [numbers.start]
+    points = [numbers.start if initial is None else _scaled(study, initial)]
     if starts > 1:
         points += list(_latin_hypercube(starts - 1, len(study.variables), seed))
     runs = []
@@ -321,7 +334,41 @@ def _result(
         starts_reached=reached,
         conflicts=conflicts,
         notes=tuple(notes),
+        requirement_sensitivities=_requirement_sensitivities(study, problem, numbers, run) if success else (),
     )
+
+
+def _requirement_sensitivities(study: Study, problem: Problem, numbers: _Numbers, run: _Solve):
+    """d(objective*)/d(requirement) from IPOPT's multipliers: -lam_p for the target values,
+    -lam_g / scale for constraint bounds, -lam_x / (upper - lower) for active variable bounds.
+    Ranked by the cost of a 1 % change of each requirement's scale."""
+    dfdp = -run.lam_p
+    rows = []
+    values = problem.params.block(dfdp, "target_value")
+    for t, d, scale in zip(study.targets, values, numbers.target_scales):
+        rows.append(
+            RequirementSensitivity(f"target {t.metric}{_at_label(t.point)}", t.value, float(d), 0.01 * scale * d)
+        )
+    for c, lam, scale in zip(study.constraints, run.lam_g, numbers.constraint_scales):
+        if lam != 0.0:
+            bound, value = ("max", c.max) if lam > 0 else ("min", c.min)
+            d = -lam / scale
+            rows.append(
+                RequirementSensitivity(f"{bound} {c.metric}{_at_label(c.point)}", value, float(d), 0.01 * scale * d)
+            )
+    for v, lam in zip(study.variables, run.lam_x):  # active variable bounds (z in [0, 1])
+        if lam != 0.0:
+            which, value = ("upper", v.upper) if lam > 0 else ("lower", v.lower)
+            d = -lam / v.scale
+            rows.append(RequirementSensitivity(f"{which} bound of {v.name}", value, float(d), 0.01 * v.scale * d))
+    largest = max((abs(r.per_percent) for r in rows), default=0.0)
+    rows = [r for r in rows if abs(r.per_percent) > 1e-6 * largest]  # drop multiplier noise
+    return tuple(sorted(rows, key=lambda r: -abs(r.per_percent)))
+
+
+def _at_label(point: OperatingPoint) -> str:
+    label = point.label()
+    return f" at {label}" if label else ""
 
 
 def _elastic(problem: Problem, numbers: _Numbers, z0: np.ndarray) -> np.ndarray | None:

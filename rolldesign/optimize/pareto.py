@@ -1,0 +1,156 @@
+"""Pareto fronts between two metrics by the epsilon-constraint method, warm-started along the front."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from ..model.metrics import METRICS
+from .result import Result
+from .solve import optimize
+from .study import Constraint, Objective, Study
+
+#: Small change penalty that makes each point of the front unique where the metrics leave freedom.
+REGULARISATION = 1e-6
+
+
+@dataclass(frozen=True)
+class ParetoFront:
+    """The trade-off between two metrics.
+
+    ``first`` and ``second`` hold the metric values (SI) at each point, from the optimum of the
+    first metric alone to the optimum of the second alone; ``results`` the full `Result` of each
+    point (designs, constraint tables); ``success`` whether that point solved and is feasible.
+    """
+
+    first_objective: Objective
+    second_objective: Objective
+    first: np.ndarray
+    second: np.ndarray
+    success: np.ndarray
+    results: tuple[Result, ...]
+
+    @property
+    def designs(self):
+        return tuple(r.design for r in self.results)
+
+    @property
+    def iterations(self) -> int:
+        return sum(r.iterations for r in self.results)
+
+
+def _objective(spec: str | Objective) -> Objective:
+    return spec if isinstance(spec, Objective) else Objective(metric=spec)
+
+
+def _value(result: Result, objective: Objective) -> float:
+    return result.metric_at(objective.metric, objective.point)
+
+
+def pareto(
+    study: Study, first: str | Objective, second: str | Objective, points: int = 11, warm_start: bool = True
+) -> ParetoFront:
+    """The Pareto front of two metrics over the study's variables and constraints.
+
+    Parameters
+    ----------
+    study
+        Supplies the car, baseline, variables and constraints; its targets and objective are set aside.
+    first, second
+        Metric names (minimised) or `Objective` s with ``sense`` "minimize"/"maximize" and the
+        operating point (speed, lateral acceleration) where each metric is read.
+    points
+        Number of points on the front, including both ends.
+    warm_start
+        Start each point from the previous one (continuation along the front).
+
+    The ends are the optima of each metric alone; in between, the first metric is optimised with the
+    second constrained to evenly spaced levels between its values at the two ends.
+    """
+    if points < 2:
+        raise InputError(f"points = {points}: expected at least 2")
+    first, second = _objective(first), _objective(second)
+    for objective in (first, second):
+        if objective.metric is None or objective.metric not in METRICS:
+            raise InputError(f"pareto: unknown metric {objective.metric!r}")
+    base = study.replace(
+        targets=(),
+        objective=Objective(
+            change_weight=REGULARISATION,
+            metric=first.metric,
+            sense=first.sense,
+            speed=first.speed,
+            lateral_acceleration=first.lateral_acceleration,
+        ),
+    )
+    alone_first = optimize(base)
+    alone_second = optimize(
+        base.replace(
+            objective=Objective(
+                change_weight=REGULARISATION,
+                metric=second.metric,
+                sense=second.sense,
+                speed=second.speed,
+                lateral_acceleration=second.lateral_acceleration,
+            )
+        )
+    )
+    for end, name in ((alone_first, first.metric), (alone_second, second.metric)):
+        if not end.success:
+            raise InputError(f"pareto: optimising {name} alone fails ({end.status}): {end.message}")
+    levels = np.linspace(_value(alone_first, second), _value(alone_second, second), points)
+    results = [alone_first]
+    previous = alone_first
+    for level in levels[1:-1]:
+        bound = {"min": level} if second.sense == "maximize" else {"max": level}
+        epsilon = Constraint(
+            second.metric, speed=second.speed, lateral_acceleration=second.lateral_acceleration, **bound
+        )
+        result = optimize(
+            base.replace(constraints=(*study.constraints, epsilon)), initial=previous if warm_start else None
+        )
+        results.append(result)
+        if result.success:
+            previous = result
+    results.append(alone_second)
+    return ParetoFront(
+        first,
+        second,
+        np.array([_value(r, first) for r in results]),
+        np.array([_value(r, second) for r in results]),
+        np.array([r.success for r in results]),
+        tuple(results),
+    )
+
+
+def pareto_figure(front: ParetoFront):
+    """The front in display units, each point coloured by success."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..report import display_value
+
+    a, b = METRICS[front.first_objective.metric], METRICS[front.second_objective.metric]
+    x = display_value(front.first, a.unit, a.display)
+    y = display_value(front.second, b.unit, b.display)
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    ax.plot(x, y, "-", color="0.6", zorder=1)
+    ax.scatter(x[front.success], y[front.success], color="C0", zorder=2, label="Pareto-optimal design")
+    if (~front.success).any():
+        ax.scatter(x[~front.success], y[~front.success], color="C3", marker="x", zorder=2, label="not solved")
+
+    def label(obj, info):
+        where = obj.point.label()
+        return f"{obj.metric} [{info.display or '-'}]" + (f" at {where}" if where else "") + f" ({obj.sense[:3]}.)"
+
+    ax.set_xlabel(label(front.first_objective, a))
+    ax.set_ylabel(label(front.second_objective, b))
+    ax.grid(alpha=0.3)
+    ax.legend()
+    ax.set_title("Pareto front (epsilon-constraint)")
+    fig.tight_layout()
+    return fig

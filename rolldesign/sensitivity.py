@@ -1,0 +1,154 @@
+"""Exact sensitivities of every metric to every vehicle and design parameter (CasADi AD).
+
+``derivatives[i, j]`` = d metric_i / d parameter_j (SI); ``elasticities[i, j]`` = that derivative
+times parameter_j / metric_i: the % change of the metric per % change of the parameter.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import cache
+
+import casadi as ca
+import numpy as np
+
+from .errors import InputError
+from .files import suggest
+from .model.metrics import check_roll_stability, compiled_model, model_for, operating_point, tyre_values
+from .model.symbols import design_values, vehicle_values
+from .params import Design, Vehicle
+from .report import display_factor, format_number, format_table
+
+PARAMETERS = tuple(f"vehicle.{n}" for n in Vehicle.field_names()) + tuple(f"design.{n}" for n in Design.field_names())
+
+
+@cache
+def _jacobian_function(kind: str) -> ca.Function:
+    model = compiled_model(kind)
+    f = model.function
+    v, d = ca.SX.sym("v", f.size1_in(0)), ca.SX.sym("d", f.size1_in(1))
+    speed, a_y, tyre = ca.SX.sym("V"), ca.SX.sym("a_y"), ca.SX.sym("tyre", f.size1_in(4))
+    metrics = f(v, d, speed, a_y, tyre)
+    return ca.Function(
+        "rolldesign_sensitivity", [v, d, speed, a_y, tyre], [metrics, ca.jacobian(metrics, ca.vertcat(v, d))]
+    )
+
+
+def _parameter_info(name: str) -> dict:
+    section, field = name.split(".", 1)
+    return (Vehicle if section == "vehicle" else Design).field_info(field)
+
+
+@dataclass(frozen=True)
+class Sensitivity:
+    """Derivatives of metrics with respect to parameters at one operating point (SI)."""
+
+    metrics: tuple[str, ...]
+    parameters: tuple[str, ...]
+    metric_values: np.ndarray
+    parameter_values: np.ndarray
+    derivatives: np.ndarray
+    speed: float
+    lateral_acceleration: float
+
+    @property
+    def elasticities(self) -> np.ndarray:
+        """(d m / d p) (p / m); 0 where p = 0 (no relative change exists), NaN where m = 0."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            e = self.derivatives * self.parameter_values[None, :] / self.metric_values[:, None]
+        e[:, self.parameter_values == 0] = 0.0
+        return e
+
+    def ranked(self, metric: str, top: int | None = None) -> list[tuple[str, float, float]]:
+        """(parameter, derivative, elasticity) by decreasing |elasticity| (then |derivative|)."""
+        i = self.metrics.index(metric)
+        rows = list(zip(self.parameters, self.derivatives[i], self.elasticities[i]))
+        rows = [r for r in rows if r[1] != 0.0]
+        rows.sort(key=lambda r: (-abs(r[2]) if np.isfinite(r[2]) else 0.0, -abs(r[1])))
+        return rows[:top]
+
+    def table(self, metric: str, top: int | None = 12) -> str:
+        """Ranked text table: elasticity and derivative in display units."""
+        from .model.metrics import METRICS
+
+        info = METRICS[metric]
+        rows = []
+        for name, derivative, elasticity in self.ranked(metric, top):
+            p = _parameter_info(name)
+            shown = derivative * display_factor(info.unit, info.display) / display_factor(p["unit"], p["display"])
+            rows.append(
+                (name, format_number(elasticity), format_number(shown), f"{info.display or '-'} per {p['display']}")
+            )
+        value = self.metric_values[self.metrics.index(metric)] * display_factor(info.unit, info.display)
+        head = f"{metric} = {format_number(value)} {info.display}: {info.description}"
+        return head + "\n" + format_table(rows, ("parameter", "elasticity", "derivative", "unit"))
+
+    def figure(self, metrics: Sequence[str] | None = None, top: int = 10):
+        """Horizontal bars of the largest elasticities of each metric."""
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        metrics = list(metrics or self.metrics[:4])
+        fig, axes = plt.subplots(1, len(metrics), figsize=(5.5 * len(metrics), 0.42 * top + 1.6), squeeze=False)
+        for ax, metric in zip(axes[0], metrics):
+            rows = self.ranked(metric, top)
+            names = [r[0].split(".", 1)[1] for r in rows]
+            values = [r[2] if np.isfinite(r[2]) else 0.0 for r in rows]
+            ax.barh(range(len(rows)), values, color=["C3" if v < 0 else "C0" for v in values])
+            ax.set_yticks(range(len(rows)), names, fontsize=8)
+            ax.invert_yaxis()
+            ax.axvline(0, color="k", lw=0.8)
+            ax.set_xlabel("elasticity [% change of metric per % change of parameter]")
+            ax.set_title(metric, fontsize=10)
+        fig.suptitle(f"Sensitivities at {self.speed * 3.6:.0f} km/h, {self.lateral_acceleration / 9.80665:.2g} g")
+        fig.tight_layout()
+        return fig
+
+    def to_dict(self) -> dict:
+        """{metric: {parameter: {"derivative": ..., "elasticity": ...}}} (SI, JSON-safe)."""
+        e = self.elasticities
+        return {
+            m: {
+                p: {
+                    "derivative": float(self.derivatives[i, j]),
+                    "elasticity": float(e[i, j]) if np.isfinite(e[i, j]) else None,
+                }
+                for j, p in enumerate(self.parameters)
+            }
+            for i, m in enumerate(self.metrics)
+        }
+
+
+def sensitivity(
+    vehicle: Vehicle,
+    design: Design,
+    speed: object,
+    metrics: Sequence[str] | None = None,
+    lateral_acceleration: object = 0.0,
+) -> Sensitivity:
+    """Exact derivatives (algorithmic differentiation of the model's SX graph) of metrics.
+
+    Parameters
+    ----------
+    vehicle, design
+        The car and its roll design.
+    speed, lateral_acceleration
+        Operating point, SI numbers or unit strings.
+    metrics
+        Names (default: every metric of the car's model).
+    """
+    speed, a_y = operating_point(speed, lateral_acceleration)
+    model = model_for(vehicle)
+    names = list(model.names) if metrics is None else list(metrics)
+    for name in names:
+        if name not in model.names:
+            raise InputError(f"metrics: unknown metric {name!r}{suggest(name, model.names)}")
+    v, d = vehicle_values(vehicle), design_values(design)
+    values, jac = _jacobian_function(model.kind)(v, d, speed, a_y, tyre_values(vehicle))
+    values, jac = np.asarray(values).ravel(), np.asarray(jac)
+    check_roll_stability(values[model.index("effective_roll_stiffness")])
+    rows = [model.index(n) for n in names]
+    return Sensitivity(tuple(names), PARAMETERS, values[rows], np.array(v + d, dtype=float), jac[rows], speed, a_y)
