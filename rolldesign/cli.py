@@ -56,6 +56,28 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
     return 0 if result.success else 1
 
 
+DEFAULT_SENSITIVITY_METRICS = ("understeer_gradient", "damping_ratio", "natural_frequency", "roll_gradient")
+
+
+def _cmd_sensitivity(args: argparse.Namespace) -> int:
+    from .sensitivity import sensitivity
+
+    vehicle, design = load(args.file)
+    metrics = [m.strip() for m in args.metrics.split(",")] if args.metrics else list(DEFAULT_SENSITIVITY_METRICS)
+    folder = output_folder(args.out) if args.out else None
+    result = sensitivity(vehicle, design, args.speed, metrics=metrics, lateral_acceleration=args.lateral_acceleration)
+    if folder is not None:
+        write_json(folder / "sensitivity.json", result.to_dict())
+        save_figure(result.figure(metrics, top=args.top), folder / "sensitivity.png", dpi=120)
+    if args.json:
+        print(json.dumps(result.to_dict(), indent=2))
+    else:
+        print("\n\n".join(result.table(m, args.top) for m in metrics))
+        if folder is not None:
+            print(f"\nwrote {folder / 'sensitivity.json'} and {folder / 'sensitivity.png'}")
+    return 0
+
+
 def _quantity(text: str) -> float | str:
     """A command-line value: a plain number (SI) or a unit string."""
     try:
@@ -98,6 +120,16 @@ def build_parser() -> argparse.ArgumentParser:
     op.add_argument("--starts", type=_positive_int, default=1, help="number of starting points (multi-start)")
     op.add_argument("--seed", type=int, default=0, help="seed of the multi-start points")
     op.set_defaults(run=_cmd_optimize)
+
+    se = commands.add_parser("sensitivity", help="rank what each metric is most sensitive to (exact derivatives)")
+    se.add_argument("file", help="TOML file with [vehicle] and [design]")
+    se.add_argument("--speed", required=True, type=_quantity, help="forward speed: m/s or a unit string")
+    se.add_argument("--lateral-acceleration", default=0.0, type=_quantity, help="m/s^2 or a unit string; default 0")
+    se.add_argument("--metrics", help=f"comma-separated metrics (default: {','.join(DEFAULT_SENSITIVITY_METRICS)})")
+    se.add_argument("--top", type=_positive_int, default=12, help="rows per metric (default 12)")
+    se.add_argument("--json", action="store_true", help="all derivatives and elasticities as JSON (SI)")
+    se.add_argument("--out", metavar="DIR", help="write sensitivity.json and sensitivity.png to DIR")
+    se.set_defaults(run=_cmd_sensitivity)
     return parser
 
 

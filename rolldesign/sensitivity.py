@@ -122,6 +122,10 @@ class Sensitivity:
         }
 
 
+def _json_number(value: float) -> float | None:
+    return float(value) if np.isfinite(value) else None
+
+
 def sensitivity(
     vehicle: Vehicle,
     design: Design,

@@ -1,0 +1,109 @@
+"""Abe, Vehicle Handling Dynamics, chapter 6, Problems 6.1-6.5 solved with rolldesign.
+
+Run: python studies/abe_problems.py
+6.1-6.3 are read from the model's metrics; 6.4 and 6.5 are answered by the optimiser from the
+model (no hand algebra): 6.4 finds the camber change rate that has the same effect on the steer
+characteristic as a given roll-steer rate, 6.5 the rear roll-steer rate that makes the oversteering
+car of Fig. 6.24 neutral (A' = 0).
+"""
+
+from __future__ import annotations
+
+import math
+
+import rolldesign as rd
+from rolldesign.model import handling
+from rolldesign.optimize import Study, Target, Variable, optimize
+from rolldesign.units import convert
+
+G = 9.80665
+
+
+def problem_car(**changes) -> tuple[rd.Vehicle, rd.Design]:
+    """Problems 6.1-6.2: m_S = 1400 kg, h_s = 0.52 m (roll axis on the ground), K_phi = 65 + 35 kN m/rad."""
+    vehicle = dict(
+        mass=1500,
+        sprung_mass=1400,
+        yaw_inertia=2500,
+        roll_inertia=500,
+        cg_to_front_axle=1.1,
+        cg_to_rear_axle=1.6,
+        cg_height=0.52,
+        track_front=1.5,
+        track_rear=1.5,
+        cornering_stiffness_front="60 kN/rad",
+        cornering_stiffness_rear="60 kN/rad",
+        camber_stiffness_front="6 kN/rad",
+        camber_stiffness_rear="6 kN/rad",
+        roll_damping=5000,
+    )
+    design = dict(
+        roll_stiffness_front="65 kN*m/rad",
+        roll_stiffness_rear="35 kN*m/rad",
+        roll_centre_height_front=0.0,
+        roll_centre_height_rear=0.0,
+    )
+    for key, value in changes.items():
+        (vehicle if key in rd.Vehicle.field_names() else design)[key] = value
+    return rd.Vehicle(**vehicle), rd.Design(**design)
+
+
+def main() -> None:
+    vehicle, design = problem_car()
+    half_g = 0.5 * vehicle.gravity  # the book's 0.5 g with its g = 9.81
+    m = rd.evaluate(vehicle, design, 20.0, lateral_acceleration=half_g)
+    print(
+        "6.1  roll angle at 0.5 g (the book's 'roll rate'): "
+        f"{math.degrees(m['roll_angle']):.2f} deg  (roll gradient {convert(m['roll_gradient'], 'rad/(m/s**2)', 'deg/g'):.2f} deg/g)"
+    )
+    print(
+        f"6.2  lateral load transfer at 0.5 g: front {m['load_transfer_front'] * half_g:.0f} N, "
+        f"rear {m['load_transfer_rear'] * half_g:.0f} N per tyre"
+    )
+
+    compliant, _ = problem_car(compliance_steer_front="0.00185 rad/kN")
+    e = handling.compliance_factor_front(compliant)
+    print(
+        f"6.3  compliance steer 0.00185 rad/kN on a 60 kN/rad tyre: e = {e:.3f}, "
+        f"the cornering stiffness is reduced by {100 * (1 - e):.1f} %"
+    )
+
+    # 6.4: which camber change rate acts on A' like a roll-steer rate of -0.05 (front toe-out per roll)?
+    steer_rate = -0.05
+    reference = rd.evaluate(vehicle, design.replace(roll_steer_front=steer_rate), 20.0)["equivalent_stability_factor"]
+    study = Study(
+        vehicle,
+        design,
+        variables=(Variable("camber_rate_front", 0.0, 2.0),),
+        targets=(Target("equivalent_stability_factor", reference),),
+    )
+    result = optimize(study)
+    camber = result.design.camber_rate_front
+    ratio = vehicle.cornering_stiffness_front / vehicle.camber_stiffness_front
+    print(
+        f"6.4  front camber change {camber:.3f} rad/rad has the effect of front roll steer {steer_rate} rad/rad: "
+        f"{abs(camber / steer_rate):.2f} x the roll-steer rate (K_f/K_cf = {ratio:.1f}); "
+        f"IPOPT {result.status}, {result.iterations} iterations"
+    )
+
+    # 6.5: the oversteering car of Fig. 6.24 (l = 2.6 m, l_f = 1.5 m) made neutral by rear roll steer
+    os_vehicle, os_design = problem_car(cg_to_front_axle=1.5, cg_to_rear_axle=1.1)
+    before = rd.evaluate(os_vehicle, os_design, 20.0)
+    study = Study(
+        os_vehicle,
+        os_design,
+        variables=(Variable("roll_steer_rear", -0.5, 0.5),),
+        targets=(Target("equivalent_stability_factor", 0.0),),
+    )
+    result = optimize(study)
+    after = rd.evaluate(result.vehicle, result.design, 20.0)
+    print(
+        f"6.5  oversteering car (A = {before['stability_factor']:.2e} s^2/m^2, critical speed "
+        f"{convert(before['critical_speed'], 'm/s', 'km/h'):.0f} km/h) becomes neutral (A' = "
+        f"{after['equivalent_stability_factor']:.1e}) with rear roll steer {result.design.roll_steer_rear:.3f} rad/rad "
+        f"({result.design.roll_steer_rear:.3f} deg of rear steer per deg of roll); IPOPT {result.status}"
+    )
+
+
+if __name__ == "__main__":
+    main()
