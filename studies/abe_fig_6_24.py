@@ -83,10 +83,9 @@ def main() -> None:
             marks = speeds_kmh[::12]
             exact = [rd.state_space(vehicle, d, v / 3.6).steady_state()["yaw_rate"] for v in marks]
             ax.plot(marks, np.where(np.abs(exact) < 60, exact, np.nan), "o", color=colour, ms=4, mfc="none")
-        print(
-            f"l_f = {front} m: A = {rd.evaluate(vehicle, design, 20)['stability_factor']:.2e} s^2/m^2, "
-            f"A' with roll steer = {rd.evaluate(vehicle, design.replace(roll_steer_rear=rate), 20)['equivalent_stability_factor']:.2e} s^2/m^2"
-        )
+        plain = rd.evaluate(vehicle, design, 20)["stability_factor"]
+        steered = rd.evaluate(vehicle, design.replace(roll_steer_rear=rate), 20)["equivalent_stability_factor"]
+        print(f"l_f = {front} m: A = {plain:.2e} s^2/m^2, A' with roll steer = {steered:.2e} s^2/m^2")
     ax.plot([], [], "o", color="k", mfc="none", ms=4, label="exact 3-DOF steady state")
     ax.set_xlabel("speed V [km/h]")
     ax.set_ylabel("steady yaw-rate gain r/delta [1/s]")

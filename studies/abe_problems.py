@@ -52,9 +52,10 @@ def main() -> None:
     vehicle, design = problem_car()
     half_g = 0.5 * vehicle.gravity  # the book's 0.5 g with its g = 9.81
     m = rd.evaluate(vehicle, design, 20.0, lateral_acceleration=half_g)
+    gradient = convert(m["roll_gradient"], "rad/(m/s**2)", "deg/g")
     print(
-        "6.1  roll angle at 0.5 g (the book's 'roll rate'): "
-        f"{math.degrees(m['roll_angle']):.2f} deg  (roll gradient {convert(m['roll_gradient'], 'rad/(m/s**2)', 'deg/g'):.2f} deg/g)"
+        f"6.1  roll angle at 0.5 g (the book's 'roll rate'): {math.degrees(m['roll_angle']):.2f} deg "
+        f"(roll gradient {gradient:.2f} deg/g)"
     )
     print(
         f"6.2  lateral load transfer at 0.5 g: front {m['load_transfer_front'] * half_g:.0f} N, "
