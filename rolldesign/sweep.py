@@ -101,24 +101,22 @@ def sweep(
     base_v, base_d = np.array(vehicle_values(vehicle)), np.array(design_values(design))
     replay = _numpy_model(model.kind)
     rows = [model.index(n) for n in names]
+    stability_row = model.index("effective_roll_stiffness")
     out = np.empty((len(names), total))
+    stiffness = np.empty(total)
+    tyre = np.asarray(tyre_values(vehicle), dtype=float)
     report = _progress_bar if progress is True or (progress is None and total > 1_000_000) else progress or None
     for start in range(0, total, CHUNK):
         stop = min(total, start + CHUNK)
         v = _columns(base_v, vehicle_fields, flat, start, stop)
         d = _columns(base_d, design_fields, flat, start, stop)
-        values = replay(v, d, speed, a_y, np.asarray(tyre_values(vehicle), dtype=float))[0]
-        out[:, start:stop] = values[rows] if values.ndim == 2 else values[rows][:, None]
+        values = replay(v, d, speed, a_y, tyre)[0]
+        values = values if values.ndim == 2 else values[:, None]
+        out[:, start:stop] = values[rows]
+        stiffness[start:stop] = values[stability_row]
         if report:
             report(stop, total)
-    stiffness = replay(
-        _columns(base_v, vehicle_fields, flat, 0, total),
-        _columns(base_d, design_fields, flat, 0, total),
-        speed,
-        a_y,
-        np.asarray(tyre_values(vehicle), dtype=float),
-    )[0][model.index("effective_roll_stiffness")]
-    stable = np.broadcast_to(stiffness > 0, (total,))
+    stable = stiffness > 0
     out[:, ~stable] = np.nan
     return Sweep(axes, {n: out[i].reshape(shape) for i, n in enumerate(names)}, stable.reshape(shape), speed, a_y)
 
