@@ -18,7 +18,7 @@ import numpy as np
 from ..errors import InputError, RollInstabilityError
 from ..params import Design, Vehicle
 from ..units import to_si
-from . import cornering, geometry, handling
+from . import cornering, frequency, geometry, handling, modes, step
 from .symbols import design_values, symbols, vehicle_values
 
 
@@ -229,6 +229,98 @@ _REGISTRY: tuple[Metric, ...] = (
         "inner rear tyre load at a_y",
         lambda v, d, V, a: cornering.inner_wheel_load_rear(v, d, a),
     ),
+    # transient response of the 3-DOF model (theory section 8; docs/transient.md)
+    _m(
+        "yaw_natural_frequency",
+        "rad/s",
+        "Hz",
+        "3-DOF yaw-mode natural frequency",
+        lambda v, d, V, a: modes.yaw_natural_frequency(v, d, V),
+    ),
+    _m(
+        "yaw_damping_ratio",
+        "",
+        "",
+        "3-DOF yaw-mode damping ratio",
+        lambda v, d, V, a: modes.yaw_damping_ratio(v, d, V),
+    ),
+    _m(
+        "roll_natural_frequency",
+        "rad/s",
+        "Hz",
+        "3-DOF roll-mode natural frequency",
+        lambda v, d, V, a: modes.roll_natural_frequency(v, d, V),
+    ),
+    _m(
+        "roll_damping_ratio",
+        "",
+        "",
+        "3-DOF roll-mode damping ratio",
+        lambda v, d, V, a: modes.roll_damping_ratio(v, d, V),
+    ),
+    _m(
+        "max_real_eigenvalue",
+        "1/s",
+        "1/s",
+        "largest real part of the 3-DOF eigenvalues (< 0: stable)",
+        lambda v, d, V, a: modes.max_real_eigenvalue(v, d, V),
+    ),
+    _m(
+        "yaw_rate_response_time",
+        "s",
+        "s",
+        "step steer: time to 90 % of steady yaw rate",
+        lambda v, d, V, a: step.step_metrics(v, d, V)["yaw_rate_response_time"],
+    ),
+    _m(
+        "yaw_rate_peak_time",
+        "s",
+        "s",
+        "step steer: time of the yaw-rate peak (inf: no overshoot)",
+        lambda v, d, V, a: step.step_metrics(v, d, V)["yaw_rate_peak_time"],
+    ),
+    _m(
+        "yaw_rate_overshoot",
+        "",
+        "%",
+        "step steer: yaw-rate peak / steady - 1 (0: none)",
+        lambda v, d, V, a: step.step_metrics(v, d, V)["yaw_rate_overshoot"],
+    ),
+    _m(
+        "roll_angle_overshoot",
+        "",
+        "%",
+        "step steer: roll-angle peak / steady - 1 (0: none)",
+        lambda v, d, V, a: step.step_metrics(v, d, V)["roll_angle_overshoot"],
+    ),
+    _m(
+        "yaw_rate_bandwidth",
+        "rad/s",
+        "Hz",
+        "-3 dB bandwidth of yaw rate per steer",
+        lambda v, d, V, a: frequency.yaw_rate_bandwidth(v, d, V),
+    ),
+    _m(
+        "yaw_rate_phase_lag_1hz",
+        "rad",
+        "deg",
+        "phase lag of yaw rate behind steer at 1 Hz",
+        lambda v, d, V, a: frequency.yaw_rate_phase_lag_1hz(v, d, V),
+    ),
+    _m(
+        "mode_residual",
+        "",
+        "",
+        "convergence check of the modal factorisation (~1e-16)",
+        lambda v, d, V, a: modes.mode_residual(v, d, V),
+    ),
+    _m(
+        "yaw_mode_participation",
+        "",
+        "",
+        "side-slip + yaw-rate share of the yaw mode (1 pure, 0.5 mixed)",
+        lambda v, d, V, a: modes.yaw_mode_participation(v, d, V),
+    ),
 )
 
 #: Every metric by name, in display order.
@@ -236,6 +328,24 @@ METRICS: dict[str, Metric] = {metric.name: metric for metric in _REGISTRY}
 
 #: Metrics that are defined only on one side of a sign change; `evaluate` leaves them out there.
 CONDITIONAL = {"characteristic_speed", "critical_speed"}
+
+#: Metrics of the 3-DOF modes (undefined when the modal factorisation did not converge).
+MODE_METRICS = (
+    "yaw_natural_frequency",
+    "yaw_damping_ratio",
+    "roll_natural_frequency",
+    "roll_damping_ratio",
+    "max_real_eigenvalue",
+)
+#: Step and frequency metrics (undefined, in addition, for a car without a stable steady state).
+RESPONSE_METRICS = (
+    "yaw_rate_response_time",
+    "yaw_rate_peak_time",
+    "yaw_rate_overshoot",
+    "roll_angle_overshoot",
+    "yaw_rate_bandwidth",
+    "yaw_rate_phase_lag_1hz",
+)
 
 
 @cache
@@ -346,7 +456,9 @@ def evaluate(vehicle: Vehicle, design: Design, speed: object, lateral_accelerati
         equivalent 2-DOF model has an oscillatory yaw mode (P'^2 > 0) and 0.0 otherwise; then
         ``natural_frequency`` and ``damping_ratio`` are NaN, documented as undefined.
         ``characteristic_speed`` is present only for an understeering car, ``critical_speed`` only for
-        an oversteering one.
+        an oversteering one. ``modes_converged`` and ``directionally_stable`` (1.0/0.0) qualify the
+        transient metrics of the 3-DOF model (docs/transient.md): where they are 0.0 the metrics they
+        invalidate are NaN (see `flag_transient`).
 
     Raises
     ------
@@ -363,4 +475,24 @@ def evaluate(vehicle: Vehicle, design: Design, speed: object, lateral_accelerati
     for name in CONDITIONAL:
         if not math.isfinite(result[name]):
             del result[name]
+    flag_transient(result)
     return result
+
+
+def flag_transient(result: dict[str, float]) -> None:
+    """Add ``modes_converged`` and ``directionally_stable`` (1.0/0.0); blank what they invalidate.
+
+    When the modal factorisation did not converge (``mode_residual`` above
+    `modes.RESIDUAL_TOLERANCE`), every mode, step and frequency metric is set to NaN; when the car has
+    no stable steady state (``max_real_eigenvalue >= 0``) the step and frequency metrics are NaN.
+    """
+    converged = result["mode_residual"] < modes.RESIDUAL_TOLERANCE
+    result["modes_converged"] = float(converged)
+    if not converged:
+        for name in (*MODE_METRICS, *RESPONSE_METRICS):
+            result[name] = math.nan
+    stable = converged and result["max_real_eigenvalue"] < 0
+    result["directionally_stable"] = float(stable)
+    if not stable:
+        for name in RESPONSE_METRICS:
+            result[name] = math.nan

@@ -43,18 +43,25 @@ def roll_yaw_moment_coefficient(v, d):
     )
 
 
-def matrices(v, d, speed) -> tuple[ca.SX, ca.SX, ca.SX]:
-    """M, F, H of M x' = F x + H delta (6.29'-6.31' with phi' = p)."""
+def matrices(v, d, speed, coupling=1.0) -> tuple[ca.SX, ca.SX, ca.SX]:
+    """M, F, H of M x' = F x + H delta (6.29'-6.31' with phi' = p).
+
+    ``coupling`` (default 1, the model) scales the inertial roll-yaw coupling terms m_S h_s and I_xz
+    (not K_phi'). At ``coupling = 0`` the roll equation no longer sees beta and r, the system is
+    block-triangular and its eigenvalues are exactly the chapter-3 yaw pair and the roll pair
+    I_phi s^2 + C_phi s + K_phi' = 0: the start of the eigenvalue continuation in `modes`.
+    """
     kf, kr = cornering_stiffness_front(v), cornering_stiffness_rear(v)
     lf, lr, V = v.cg_to_front_axle, v.cg_to_rear_axle, speed
-    m, ms_hs = v.mass, v.sprung_mass * roll_arm(v, d)
+    m, ms_hs = v.mass, coupling * v.sprung_mass * roll_arm(v, d)
+    i_xz = coupling * v.roll_yaw_product
     yaw_coupling = 2 * (lf * kf - lr * kr)
     y_phi, n_phi = roll_side_force_coefficient(v, d), roll_yaw_moment_coefficient(v, d)
 
     M = ca.SX(4, 4)
     M[0, 0], M[0, 3] = m * V, -ms_hs
-    M[1, 1], M[1, 3] = v.yaw_inertia, -v.roll_yaw_product
-    M[2, 0], M[2, 1], M[2, 3] = -ms_hs * V, -v.roll_yaw_product, v.roll_inertia
+    M[1, 1], M[1, 3] = v.yaw_inertia, -i_xz
+    M[2, 0], M[2, 1], M[2, 3] = -ms_hs * V, -i_xz, v.roll_inertia
     M[3, 2] = 1
 
     F = ca.SX(4, 4)
