@@ -17,3 +17,11 @@ class InputError(RolldesignError, ValueError):
 
 class RollInstabilityError(RolldesignError, ValueError):
     """The body is statically unstable in roll: K_phi - m_S g h_s <= 0 (theory section 2)."""
+
+
+class TransientError(RolldesignError, ValueError):
+    """A transient-response quantity that does not exist or could not be computed reliably.
+
+    Raised for a car without a stable steady state (largest real eigenvalue >= 0), a roll-yaw mass
+    matrix that is not positive definite, or a modal factorisation that did not converge.
+    """
