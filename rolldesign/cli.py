@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+import tempfile
 from collections.abc import Sequence
+from pathlib import Path
 
 from .errors import RolldesignError
 from .files import load
@@ -26,6 +29,48 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         print(json.dumps(json_safe(result), indent=2))
     else:
         print(metrics_report(result, speed, a_y))
+    return 0
+
+
+def _write_json_atomically(path: Path, data: object) -> None:
+    """Write JSON to a temporary file in the same directory, then os.replace it into place."""
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as handle:
+            json.dump(data, handle, indent=2)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _cmd_response(args: argparse.Namespace) -> int:
+    from .report import response_report
+    from .transient import modes, transient_metrics
+
+    vehicle, design = load(args.file)
+    speed, _ = operating_point(args.speed)
+    mode = modes(vehicle, design, speed)
+    metrics = transient_metrics(vehicle, design, speed)
+    print(response_report(mode, metrics))
+    if args.out is not None:
+        from .plots import save_response_figures
+
+        out = Path(args.out)
+        if out.exists() and not out.is_dir():
+            raise RolldesignError(f"--out {out}: exists and is not a directory")
+        figures = save_response_figures(vehicle, design, speed, out)
+        data = {
+            "speed": speed,
+            "metrics": json_safe(metrics),
+            "two_dof_natural_frequency": mode.two_dof_natural_frequency,
+            "two_dof_damping_ratio": mode.two_dof_damping_ratio,
+            "eigenvalues": [[z.real, z.imag] for z in mode.eigenvalues.astype(complex)],
+            "yaw_mode_participation": mode.yaw_mode_participation,
+            "figures": [p.name for p in figures],
+        }
+        _write_json_atomically(out / "response.json", json_safe(data) | {"metrics": json_safe(metrics)})
+        print(f"wrote {', '.join(p.name for p in figures)} and response.json to {out}")
     return 0
 
 
@@ -52,6 +97,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ev.add_argument("--json", action="store_true", help="one JSON object of SI values instead of the table")
     ev.set_defaults(run=_cmd_evaluate)
+
+    resp = commands.add_parser("response", help="3-DOF transient response: modes, step steer, bandwidth, figures")
+    resp.add_argument("file", help="TOML file with [vehicle] and [design]")
+    resp.add_argument("--speed", required=True, type=_quantity, help="forward speed: m/s or a unit string ('100 km/h')")
+    resp.add_argument("--out", default=None, help="directory for step/Bode/root-locus/modes PNGs and response.json")
+    resp.set_defaults(run=_cmd_response)
     return parser
 
 

@@ -68,3 +68,41 @@ def json_safe(values: Mapping[str, float]) -> dict[str, float | None]:
         k: (v if isinstance(v, float) and math.isfinite(v) else None) if isinstance(v, float) else v
         for k, v in values.items()
     }
+
+
+def response_report(modes, metrics: Mapping[str, float]) -> str:
+    """The text `rolldesign response` prints: 3-DOF modes vs the equivalent 2-DOF, step and frequency metrics."""
+    hz = lambda w: format_number(w / (2 * math.pi))  # noqa: E731
+    lines = [f"at V = {convert(modes.speed, 'm/s', 'km/h'):.4g} km/h (3-DOF lateral-yaw-roll model, section 8)"]
+    rows = [
+        ("yaw (3-DOF)", hz(modes.yaw_natural_frequency), format_number(modes.yaw_damping_ratio)),
+        ("yaw (equivalent 2-DOF)", hz(modes.two_dof_natural_frequency), format_number(modes.two_dof_damping_ratio)),
+        ("roll (3-DOF)", hz(modes.roll_natural_frequency), format_number(modes.roll_damping_ratio)),
+    ]
+    lines.append(format_table(rows, ("mode", "natural frequency [Hz]", "damping ratio")))
+    if math.isfinite(modes.two_dof_natural_frequency):
+        dw = modes.yaw_natural_frequency / modes.two_dof_natural_frequency - 1
+        dz = modes.yaw_damping_ratio / modes.two_dof_damping_ratio - 1
+        lines.append(
+            f"roll dynamics change the yaw mode by {100 * dw:+.1f} % in frequency, {100 * dz:+.1f} % in damping"
+        )
+    lines.append(
+        f"largest real eigenvalue {modes.max_real_eigenvalue:.4g} 1/s (stable); "
+        f"yaw-mode participation {modes.yaw_mode_participation:.3f} (1 pure yaw, 0.5 fully mixed)"
+    )
+    names = [
+        n
+        for n in metrics
+        if n
+        not in {
+            "yaw_natural_frequency",
+            "yaw_damping_ratio",
+            "roll_natural_frequency",
+            "roll_damping_ratio",
+            "max_real_eigenvalue",
+        }
+    ]
+    lines.append(format_table(metric_rows({n: metrics[n] for n in names}), ("metric", "value", "unit", "meaning")))
+    if not math.isfinite(metrics["yaw_rate_peak_time"]):
+        lines.append("note: the yaw rate does not overshoot its steady state (peak time inf, overshoot 0)")
+    return "\n".join(lines)

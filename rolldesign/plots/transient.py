@@ -1,0 +1,172 @@
+"""Transient-response figures: step steer, Bode plots, root locus and modes over speed (3-DOF vs 2-DOF).
+
+"with roll" is the 3-DOF model of section 8; "2-DOF" is the equivalent 2-DOF model of section 7 (steady
+roll included, roll dynamics neglected), so the difference is what roll dynamics add.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .. import transient  # noqa: E402
+from ..errors import TransientError  # noqa: E402
+from ..params import Design, Vehicle  # noqa: E402
+
+G = 9.80665
+DEG = math.pi / 180
+_MODELS = (("3dof", "3-DOF (with roll dynamics)", "-"), ("2dof", "equivalent 2-DOF (section 7)", "--"))
+
+
+def step_figure(vehicle: Vehicle, design: Design, speed: float, duration: float = 3.0):
+    """Yaw rate [deg/s per deg], lateral acceleration [g per deg], roll angle [deg per deg] after a step."""
+    t = np.linspace(0.0, duration, 601)
+    fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
+    scales = (("yaw_rate", 1.0, "yaw rate [deg/s per deg]"), ("lateral_acceleration", DEG / G, "a_y [g per deg]"))
+    scales += (("roll_angle", 1.0, "roll angle [deg per deg]"),)
+    for model, label, style in _MODELS:
+        r = transient.step_response(vehicle, design, speed, t, model)
+        for ax, (name, scale, ylabel) in zip(axes, scales):
+            ax.plot(t, r.outputs[name] * scale, style, label=label)
+            ax.set_ylabel(ylabel)
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    axes[0].legend()
+    axes[-1].set_xlabel("time [s]")
+    fig.suptitle(f"Step steer (per deg road-wheel angle) at {speed * 3.6:.0f} km/h")
+    fig.tight_layout()
+    return fig
+
+
+def bode_figure(vehicle: Vehicle, design: Design, speed: float):
+    """Gain and phase of yaw rate, lateral acceleration and roll angle per steer over 0.05-10 Hz."""
+    f = np.geomspace(0.05, 10.0, 400)
+    fig, axes = plt.subplots(2, 3, figsize=(12, 6), sharex=True)
+    columns = (
+        ("yaw_rate", 1.0, "yaw rate [deg/s per deg]"),
+        ("lateral_acceleration", DEG / G, "a_y [g per deg]"),
+        ("roll_angle", 1.0, "roll angle [deg per deg]"),
+    )
+    for model, label, style in _MODELS:
+        r = transient.frequency_response(vehicle, design, speed, f, model)
+        for col, (name, scale, ylabel) in enumerate(columns):
+            g = r.outputs[name]
+            axes[0, col].loglog(f, np.abs(g) * scale, style, label=label)
+            axes[1, col].semilogx(f, np.degrees(np.unwrap(np.angle(g))), style, label=label)
+            axes[0, col].set_title(ylabel)
+    for col in range(3):
+        axes[0, col].set_ylabel("gain")
+        axes[1, col].set_ylabel("phase [deg]")
+        axes[1, col].set_xlabel("frequency [Hz]")
+        for row in range(2):
+            axes[row, col].grid(True, which="both", alpha=0.3)
+    axes[0, 0].legend(fontsize=8)
+    fig.suptitle(f"Frequency response per steer at {speed * 3.6:.0f} km/h")
+    fig.tight_layout()
+    return fig
+
+
+def _speeds(max_speed_kmh: float) -> np.ndarray:
+    return np.linspace(5.0, max_speed_kmh, 80) / 3.6
+
+
+def _converged(vehicle, design, speeds):
+    """Speeds at which the modes are defined (unconverged speeds are left out, and listed)."""
+    keep, skipped = [], []
+    for V in speeds:
+        try:
+            transient.modes(vehicle, design, float(V))
+            keep.append(V)
+        except TransientError:
+            skipped.append(V)
+    return np.array(keep), skipped
+
+
+def root_locus_figure(vehicle: Vehicle, design: Design, max_speed_kmh: float = 200.0):
+    """Eigenvalues over speed 5 km/h to ``max_speed_kmh``: 3-DOF yaw and roll modes and the 2-DOF roots."""
+    speeds, skipped = _converged(vehicle, design, _speeds(max_speed_kmh))
+    locus = transient.root_locus(vehicle, design, speeds)
+    fig, ax = plt.subplots(figsize=(7, 6))
+    kmh = speeds * 3.6
+    for data, label, marker in ((locus.yaw, "3-DOF yaw", "o"), (locus.roll, "3-DOF roll", "s")):
+        sc = ax.scatter(
+            data.real.ravel(),
+            data.imag.ravel() / (2 * math.pi),
+            c=np.repeat(kmh, 2),
+            s=12,
+            marker=marker,
+            cmap="viridis",
+            label=label,
+        )
+    ax.scatter(
+        locus.two_dof.real.ravel(),
+        locus.two_dof.imag.ravel() / (2 * math.pi),
+        c="none",
+        s=14,
+        edgecolors="red",
+        linewidths=0.6,
+        label="equivalent 2-DOF",
+    )
+    fig.colorbar(sc, ax=ax, label="speed [km/h]")
+    ax.axvline(0.0, color="k", lw=0.8)
+    ax.set_xlabel("real part [1/s]")
+    ax.set_ylabel("imaginary part [Hz]")
+    title = f"Root locus, 5-{max_speed_kmh:.0f} km/h"
+    if skipped:
+        title += f" ({len(skipped)} speeds without converged modes left out)"
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    return fig
+
+
+def modes_over_speed_figure(vehicle: Vehicle, design: Design, max_speed_kmh: float = 200.0):
+    """Natural frequency [Hz] and damping ratio over speed: 3-DOF yaw and roll vs the 2-DOF omega_n', zeta'."""
+    speeds, _ = _converged(vehicle, design, _speeds(max_speed_kmh))
+    m = [transient.modes(vehicle, design, float(V)) for V in speeds]
+    kmh = speeds * 3.6
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
+    rows = (
+        ("3-DOF yaw", [x.yaw_natural_frequency for x in m], [x.yaw_damping_ratio for x in m], "-"),
+        ("3-DOF roll", [x.roll_natural_frequency for x in m], [x.roll_damping_ratio for x in m], "-."),
+        ("equivalent 2-DOF yaw", [x.two_dof_natural_frequency for x in m], [x.two_dof_damping_ratio for x in m], "--"),
+    )
+    for label, wn, zeta, style in rows:
+        top.plot(kmh, np.array(wn) / (2 * math.pi), style, label=label)
+        bottom.plot(kmh, zeta, style, label=label)
+    top.set_ylabel("natural frequency [Hz]")
+    bottom.set_ylabel("damping ratio [-]")
+    bottom.set_xlabel("speed [km/h]")
+    for ax in (top, bottom):
+        ax.grid(True, alpha=0.3)
+    top.legend()
+    fig.suptitle("Modes over speed: 3-DOF vs equivalent 2-DOF")
+    fig.tight_layout()
+    return fig
+
+
+def save_response_figures(vehicle: Vehicle, design: Design, speed: float, out: Path) -> list[Path]:
+    """Write step.png, bode.png, root_locus.png, modes_over_speed.png into ``out``; return the paths."""
+    out.mkdir(parents=True, exist_ok=True)
+    figures = {
+        "step.png": step_figure(vehicle, design, speed),
+        "bode.png": bode_figure(vehicle, design, speed),
+        "root_locus.png": root_locus_figure(vehicle, design),
+        "modes_over_speed.png": modes_over_speed_figure(vehicle, design),
+    }
+    paths = []
+    for name, fig in figures.items():
+        path = out / name
+        tmp = path.with_suffix(".png.tmp")
+        fig.savefig(tmp, dpi=110, format="png")
+        plt.close(fig)
+        tmp.replace(path)
+        paths.append(path)
+    return paths
