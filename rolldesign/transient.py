@@ -24,6 +24,8 @@ from .model.metrics import (
     metric_values,
     operating_point,
 )
+from .model.modes import factor_function
+from .model.symbols import design_values, vehicle_values
 from .model.three_dof import StateSpace, state_space
 from .params import Design, Vehicle
 
@@ -93,12 +95,8 @@ def modes(vehicle: Vehicle, design: Design, speed: object) -> Modes:
     """
     speed, values = _checked_values(vehicle, design, speed)
     eig = np.linalg.eigvals(state_space(vehicle, design, speed).A)
-
-    def roots(wn, zeta):
-        return np.roots([1.0, 2 * zeta * wn, wn**2])
-
-    yaw = roots(values["yaw_natural_frequency"], values["yaw_damping_ratio"])
-    roll = roots(values["roll_natural_frequency"], values["roll_damping_ratio"])
+    by, cy, br, cr = np.asarray(factor_function()(vehicle_values(vehicle), design_values(design), speed)).ravel()
+    yaw, roll = np.roots([1.0, by, cy]), np.roots([1.0, br, cr])
     oscillatory = values["natural_frequency_squared"] > 0
     return Modes(
         speed,

@@ -29,6 +29,7 @@ division, ~1e-16 when converged) and `yaw_participation` let numeric callers che
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from types import SimpleNamespace
 
 import casadi as ca
@@ -36,6 +37,7 @@ import casadi as ca
 from ..params import Vehicle
 from .geometry import Expr, roll_arm
 from .handling import natural_frequency_squared, yaw_damping_coefficient
+from .symbols import symbols
 from .three_dof import matrices
 
 #: Coupling steps of the continuation from the uncoupled system (c = 1/K, ..., 1).
@@ -288,3 +290,13 @@ def mode_residual(v, d, speed) -> Expr:
 def yaw_mode_participation(v, d, speed) -> Expr:
     """Participation of side slip and yaw rate in the yaw mode [-] (1 pure yaw, 0.5 fully mixed)."""
     return mode_factors(v, d, speed).yaw_participation
+
+
+@lru_cache(maxsize=1)
+def factor_function() -> ca.Function:
+    """casadi.Function (vehicle, design, speed) -> [b_y, c_y, b_r, c_r] of the yaw and roll factors."""
+    s = symbols()
+    f = mode_factors(s.vehicle, s.design, s.speed)
+    return ca.Function(
+        "rolldesign_mode_factors", [s.vehicle_vector, s.design_vector, s.speed], [ca.vertcat(*f.yaw, *f.roll)]
+    )
