@@ -4,10 +4,11 @@ Theory: ``shared/theory/roll-handling.md`` (M. Abe, Vehicle Handling Dynamics, c
 the README. Everything is SI; unit strings ("65 kN*m/rad") are accepted at the edges.
 """
 
-from .errors import InputError, RolldesignError, RollInstabilityError
+from .errors import InputError, RolldesignError, RollInstabilityError, TransientError
 from .files import load
 from .model import METRICS, StateSpace, evaluate, state_space
 from .params import Design, Vehicle
+from .transient import frequency_response, modes, step_response, transient_metrics
 
 __version__ = "0.1.0"
 
@@ -18,8 +19,13 @@ __all__ = [
     "RollInstabilityError",
     "RolldesignError",
     "StateSpace",
+    "TransientError",
     "Vehicle",
     "evaluate",
+    "frequency_response",
     "load",
+    "modes",
     "state_space",
+    "step_response",
+    "transient_metrics",
 ]
