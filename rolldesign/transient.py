@@ -79,8 +79,8 @@ def _checked_values(vehicle: Vehicle, design: Design, speed: object) -> tuple[fl
     if not values["modes_converged"]:
         raise TransientError(
             f"at V = {speed:g} m/s the modal factorisation did not converge (residual "
-            f"{values['mode_residual']:.3g}); the yaw and roll modes are strongly mixed (roll damping ratio near or "
-            "above 1); no transient metric is reported"
+            f"{values['mode_residual']:.3g}); the yaw and roll modes are strongly mixed (roll damping ratio "
+            "about 0.7 or above); no transient metric is reported"
         )
     return speed, values
 
