@@ -78,6 +78,34 @@ def _cmd_sensitivity(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_response(args: argparse.Namespace) -> int:
+    from .report import response_report
+    from .transient import modes, transient_metrics
+
+    vehicle, design = load(args.file)
+    speed, _ = operating_point(args.speed)
+    mode = modes(vehicle, design, speed)
+    metrics = transient_metrics(vehicle, design, speed)
+    print(response_report(mode, metrics))
+    if args.out is not None:
+        from .plots import save_response_figures
+
+        out = output_folder(args.out)
+        figures = save_response_figures(vehicle, design, speed, out)
+        data = {
+            "speed": speed,
+            "metrics": json_safe(metrics),
+            "two_dof_natural_frequency": mode.two_dof_natural_frequency,
+            "two_dof_damping_ratio": mode.two_dof_damping_ratio,
+            "eigenvalues": [[z.real, z.imag] for z in mode.eigenvalues.astype(complex)],
+            "yaw_mode_participation": mode.yaw_mode_participation,
+            "figures": [p.name for p in figures],
+        }
+        write_json(out / "response.json", json_safe(data))
+        print(f"wrote {', '.join(p.name for p in figures)} and response.json to {out}")
+    return 0
+
+
 def _quantity(text: str) -> float | str:
     """A command-line value: a plain number (SI) or a unit string."""
     try:
@@ -130,6 +158,12 @@ def build_parser() -> argparse.ArgumentParser:
     se.add_argument("--json", action="store_true", help="all derivatives and elasticities as JSON (SI)")
     se.add_argument("--out", metavar="DIR", help="write sensitivity.json and sensitivity.png to DIR")
     se.set_defaults(run=_cmd_sensitivity)
+
+    resp = commands.add_parser("response", help="3-DOF transient response: modes, step steer, bandwidth, figures")
+    resp.add_argument("file", help="TOML file with [vehicle] and [design]")
+    resp.add_argument("--speed", required=True, type=_quantity, help="forward speed: m/s or a unit string ('100 km/h')")
+    resp.add_argument("--out", default=None, help="directory for step/Bode/root-locus/modes PNGs and response.json")
+    resp.set_defaults(run=_cmd_response)
     return parser
 
 
