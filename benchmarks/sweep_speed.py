@@ -11,11 +11,12 @@ import argparse
 import time
 from importlib.resources import files
 
+import casadi as ca
 import numpy as np
 
 import rolldesign as rd
 from rolldesign.model.metrics import model_for
-from rolldesign.model.symbols import design_values, vehicle_values
+from rolldesign.model.symbols import design_values, symbols, vehicle_values
 from rolldesign.sweep import sweep
 
 
@@ -29,9 +30,18 @@ def main() -> None:
     grid = {"roll_steer_rear": np.linspace(-0.1, 0.15, n_side), "camber_rate_front": np.linspace(0, 1, n_side)}
     total = n_side * n_side
 
-    tic = time.perf_counter()
-    result = sweep(vehicle, design, 27.8, grid, progress=False)
-    t_replay = (time.perf_counter() - tic) / total
+    s = symbols()
+    expressions = model.function(
+        s.vehicle_vector, s.design_vector, s.speed, s.lateral_acceleration, ca.SX(model.function.size1_in(4), 1)
+    )
+    damping = s.vehicle.roll_damping
+    steady = [n for i, n in enumerate(model.names) if not ca.depends_on(expressions[i], damping)]
+
+    results = {}
+    for label, names in (("steady-state", steady), ("all", list(model.names))):
+        tic = time.perf_counter()
+        result = sweep(vehicle, design, 27.8, grid, metrics=names, progress=False)
+        results[label] = (result, (time.perf_counter() - tic) / total, len(names))
 
     v = np.array(vehicle_values(vehicle))
     base = np.array(design_values(design))
@@ -51,15 +61,20 @@ def main() -> None:
     out = np.asarray(mapped(v, designs, 27.8, 0.0, np.zeros((0, sample))))
     t_map = (time.perf_counter() - tic) / sample
 
-    check = result.metrics["understeer_gradient"].ravel()[:sample]
-    row = model.index("understeer_gradient")
-    assert np.allclose(check, out[row], rtol=1e-13), "replay and casadi disagree"
+    check = results["all"][0].metrics["understeer_gradient"].ravel()[:sample]
+    assert np.allclose(check, out[model.index("understeer_gradient")], rtol=1e-13), "replay and casadi disagree"
 
-    print(f"all {len(model.names)} metrics of the sedan, {total:,} designs ({n_side} x {n_side} grid)")
+    print(
+        f"{total:,} designs ({n_side} x {n_side} grid) of the sedan; baselines evaluate all {len(model.names)} metrics"
+    )
     print(f"  casadi Function call per design   {t_call * 1e6:8.2f} us/design   (baseline)")
     print(f"  casadi Function.map, numpy in/out {t_map * 1e6:8.2f} us/design   {t_call / t_map:6.1f}x")
-    print(f"  rolldesign.sweep (numpy replay)   {t_replay * 1e6:8.2f} us/design   {t_call / t_replay:6.1f}x "
-          f"({t_map / t_replay:.1f}x faster than map); {total:,} designs in {t_replay * total:.2f} s")
+    for label, (_, t, n) in results.items():
+        print(
+            f"  rolldesign.sweep, {label:12s} ({n:2d} metrics) {t * 1e6:8.2f} us/design   {t_call / t:6.1f}x; "
+            f"{total:,} designs in {t * total:.2f} s"
+        )
+    print("  (the transient metrics -- modes, step and frequency response -- are most of the graph)")
 
 
 if __name__ == "__main__":

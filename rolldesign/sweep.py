@@ -25,8 +25,9 @@ CHUNK = 10_000
 
 
 @cache
-def _numpy_model(kind: str) -> NumpyFunction:
-    return NumpyFunction(compiled_model(kind).function)
+def _numpy_model(kind: str, names: tuple[str, ...]) -> NumpyFunction:
+    """Numpy replay of the model pruned to ``names`` (cheap metrics do not pay for expensive ones)."""
+    return NumpyFunction(compiled_model(kind).subset(names))
 
 
 @dataclass(frozen=True)
@@ -99,9 +100,9 @@ def sweep(
     mesh = np.meshgrid(*axes.values(), indexing="ij") if axes else []
     flat = {name: m.ravel() for name, m in zip(axes, mesh)}
     base_v, base_d = np.array(vehicle_values(vehicle)), np.array(design_values(design))
-    replay = _numpy_model(model.kind)
-    rows = [model.index(n) for n in names]
-    stability_row = model.index("effective_roll_stiffness")
+    replay = _numpy_model(model.kind, (*names, "effective_roll_stiffness"))
+    rows = list(range(len(names)))
+    stability_row = len(names)
     out = np.empty((len(names), total))
     stiffness = np.empty(total)
     tyre = np.asarray(tyre_values(vehicle), dtype=float)

@@ -377,6 +377,29 @@ class CompiledModel:
     def index(self, name: str) -> int:
         return self.names.index(name)
 
+    def subset(self, names: tuple[str, ...]) -> ca.Function:
+        """The same Function restricted to ``names`` (its SX graph pruned to what they need).
+
+        Symbolic callers (the optimiser) and bulk evaluation (sweeps) use it so that a cheap metric
+        does not drag in the graph of an expensive one (e.g. the transient metrics).
+        """
+        return _subset(self.kind, tuple(names))
+
+
+@cache
+def _subset(kind: str, names: tuple[str, ...]) -> ca.Function:
+    model = compiled_model(kind)
+    f = model.function
+    args = [ca.SX.sym(f.name_in(i), f.size1_in(i)) for i in range(f.n_in())]
+    out = f(*args)
+    return ca.Function(
+        f"{f.name()}_subset",
+        args,
+        [ca.vertcat(*(out[model.index(n)] for n in names))],
+        [f.name_in(i) for i in range(f.n_in())],
+        ["metrics"],
+    )
+
 
 def tyre_kind(vehicle: Vehicle) -> str:
     """Which tyre model describes this car ("linear": the per-tyre K, K_c of the `Vehicle`)."""

@@ -110,9 +110,10 @@ class Problem:
         vehicle, design = self._car(z)
         self.car = ca.Function("car", [z, P.vector], [vehicle, design], ["z", "p"], ["vehicle", "design"])
 
-        def metric(name: str, i: int) -> ca.SX:
-            out = model.function(vehicle, design, P["speed"][i], P["lateral_acceleration"][i], P["tyre"])
-            return out[model.index(name)]
+        def metric(name: str, i: int, speed=None, lateral_acceleration=None) -> ca.SX:
+            speed = P["speed"][i] if speed is None else speed
+            a_y = P["lateral_acceleration"][i] if lateral_acceleration is None else lateral_acceleration
+            return model.subset((name,))(vehicle, design, speed, a_y, P["tyre"])
 
         target_values = [metric(name, i) for i, name in enumerate(structure.targets)]
         constraint_values = [metric(name, nt + i) for i, name in enumerate(structure.constraints)]
@@ -126,15 +127,10 @@ class Problem:
         self.guard_labels = []
         for kind, i in structure.guards:
             if kind == "roll":
-                stiffness = model.function(vehicle, design, 1.0, 0.0, P["tyre"])
-                ratio = (
-                    stiffness[model.index("effective_roll_stiffness")] / stiffness[model.index("roll_stiffness_total")]
-                )
-                g.append(ratio)
+                g.append(metric("effective_roll_stiffness", 0, 1.0, 0.0) / metric("roll_stiffness_total", 0, 1.0, 0.0))
                 self.guard_labels.append(f"roll stability: K_phi' >= {ROLL_STABILITY_MARGIN:.0%} of K_phi")
             else:
-                out = model.function(vehicle, design, P["speed"][i], 0.0, P["tyre"])
-                g.append(out[model.index("natural_frequency_squared")])
+                g.append(metric("natural_frequency_squared", i, lateral_acceleration=0.0))
                 self.guard_labels.append("oscillatory yaw mode: P'^2 > 0")
         self.f, self.g = f, ca.vertcat(*g)
         self.n_constraints = nc
