@@ -17,3 +17,11 @@ class InputError(RolldesignError, ValueError):
 
 class RollInstabilityError(RolldesignError, ValueError):
     """The body is statically unstable in roll: K_phi - m_S g h_s <= 0 (theory section 2)."""
+
+
+class LimitExceededError(RolldesignError, ValueError):
+    """The lateral acceleration is beyond the car's steady-state limit: no steady state exists."""
+
+
+class ConvergenceError(RolldesignError, RuntimeError):
+    """A numerical solve of the nonlinear steady state did not converge (reported, never a silent NaN)."""

@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any, TypeVar
 
 from .errors import InputError
-from .params import Design, Vehicle
+from .params import Design, Tyre, TyreModel, Vehicle, checked_value
 
 T = TypeVar("T", Vehicle, Design)
 
@@ -51,6 +51,41 @@ def _is_required(cls: type, name: str) -> bool:
     return f.default is dataclasses.MISSING
 
 
+AXLES = ("front", "rear")
+
+
+def build_tyres(table: Any) -> TyreModel:
+    """The `TyreModel` of a ``[tyre]`` table: common keys, overridden per axle by ``[tyre.front]``/``[tyre.rear]``.
+
+    Raises
+    ------
+    InputError
+        Unknown key (with the nearest valid one), missing parameter, wrong unit or impossible value,
+        naming the key as written (``tyre.front.peak_friction = -1: expected a value > 0``).
+    """
+    if not isinstance(table, Mapping):
+        raise InputError(f"[tyre] must be a table of key = value pairs, got {table!r}")
+    names = Tyre.field_names()
+    check_keys(table, (*names, *AXLES), "[tyre]")
+    common = {key: checked_value(Tyre, key, value, f"tyre.{key}") for key, value in table.items() if key in names}
+    axles = {}
+    for axle in AXLES:
+        override = table.get(axle, {})
+        if not isinstance(override, Mapping):
+            raise InputError(f"[tyre.{axle}] must be a table of key = value pairs, got {override!r}")
+        check_keys(override, names, f"[tyre.{axle}]")
+        merged = common | {
+            key: checked_value(Tyre, key, value, f"tyre.{axle}.{key}") for key, value in override.items()
+        }
+        missing = [name for name in names if name not in merged and _is_required(Tyre, name)]
+        if missing:
+            raise InputError(
+                f"[tyre] is missing {missing[0]!r} for the {axle} axle ({Tyre.field_info(missing[0])['description']})"
+            )
+        axles[axle] = Tyre(**merged)
+    return TyreModel(**axles)
+
+
 def read_toml(path: str | Path) -> dict[str, Any]:
     """Parse a TOML file; a missing file or bad syntax is an `InputError` naming the file."""
     path = Path(path)
@@ -68,12 +103,15 @@ def read_toml(path: str | Path) -> dict[str, Any]:
 
 
 def vehicle_and_design(data: Mapping[str, Any], source: str) -> tuple[Vehicle, Design]:
-    """The `Vehicle` and `Design` of a parsed file (both tables are required)."""
+    """The `Vehicle` and `Design` of a parsed file (both tables are required; ``[tyre]`` is optional)."""
     for table in ("vehicle", "design"):
         if table not in data:
             raise InputError(f"{source}: missing table [{table}]")
     try:
-        return build(Vehicle, data["vehicle"], "vehicle"), build(Design, data["design"], "design")
+        vehicle = build(Vehicle, data["vehicle"], "vehicle")
+        if "tyre" in data:
+            vehicle = vehicle.replace(tyre=build_tyres(data["tyre"]))
+        return vehicle, build(Design, data["design"], "design")
     except InputError as exc:
         raise InputError(f"{source}: {exc}") from None
 
@@ -85,7 +123,8 @@ def load(path: str | Path) -> tuple[Vehicle, Design]:
     ----------
     path
         A TOML file with tables ``[vehicle]`` and ``[design]`` whose keys are the field names of
-        `Vehicle` and `Design`. Values are SI numbers or unit strings (``"520 mm"``).
+        `Vehicle` and `Design`, and optionally ``[tyre]`` (load-sensitive tyres, docs/tyres.md).
+        Values are SI numbers or unit strings (``"520 mm"``).
 
     Returns
     -------

@@ -27,17 +27,35 @@ def _quantity(unit: str, display: str, description: str, check: _Check = POSITIV
     return field(metadata={"unit": unit, "display": display, "description": description, "check": check}, **kw)
 
 
+def _quantity_fields(cls: type) -> tuple[dataclasses.Field, ...]:
+    """The numeric fields of a validated dataclass (those declared with `_quantity`)."""
+    return tuple(f for f in dataclasses.fields(cls) if "unit" in f.metadata)
+
+
+def checked_value(cls: type, name: str, value: object, where: str) -> float:
+    """``value`` of field ``name`` of ``cls`` as an SI float, checked; errors name ``where``.
+
+    Raises
+    ------
+    InputError
+        ``"<where> = <value>: <what was expected>"`` for wrong units or impossible values.
+    """
+    metadata = next(f for f in _quantity_fields(cls) if f.name == name).metadata
+    number = to_si(value, metadata["unit"], where)
+    ok, expected = metadata["check"]
+    if not ok(number):
+        raise InputError(f"{where} = {number:g}: {expected}")
+    return number
+
+
 @dataclass(frozen=True)
 class _Validated:
-    """Convert every field to an SI float and check its admissible range."""
+    """Convert every numeric field to an SI float and check its admissible range."""
 
     def __post_init__(self) -> None:
         section = type(self).__name__.lower()
-        for f in dataclasses.fields(self):
-            value = to_si(getattr(self, f.name), f.metadata["unit"], f"{section}.{f.name}")
-            ok, expected = f.metadata["check"]
-            if not ok(value):
-                raise InputError(f"{section}.{f.name} = {value:g}: {expected}")
+        for f in _quantity_fields(type(self)):
+            value = checked_value(type(self), f.name, getattr(self, f.name), f"{section}.{f.name}")
             object.__setattr__(self, f.name, value)
         self._check_consistency()
 
@@ -49,17 +67,65 @@ class _Validated:
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict[str, float]:
-        """Field name → SI value."""
-        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        """Numeric field name → SI value."""
+        return {f.name: getattr(self, f.name) for f in _quantity_fields(type(self))}
 
     @classmethod
     def field_names(cls) -> tuple[str, ...]:
-        return tuple(f.name for f in dataclasses.fields(cls))
+        """The numeric fields, in the order of the model's parameter vector."""
+        return tuple(f.name for f in _quantity_fields(cls))
 
     @classmethod
     def field_info(cls, name: str) -> dict[str, Any]:
         """Unit, display unit, description of one field."""
-        return dict(next(f for f in dataclasses.fields(cls) if f.name == name).metadata)
+        return dict(next(f for f in _quantity_fields(cls) if f.name == name).metadata)
+
+
+@dataclass(frozen=True)
+class Tyre(_Validated):
+    """The load-sensitive lateral tyre of one axle (docs/tyres.md, theory section 9).
+
+    Its cornering and camber stiffness at the axle's static tyre load are the vehicle's
+    ``cornering_stiffness_*`` and ``camber_stiffness_*``; these fields shape how the force changes
+    with load and saturates with slip. All values SI.
+    """
+
+    peak_friction: float = _quantity(
+        "dimensionless", "", "peak friction coefficient mu_0 at the axle's static tyre load"
+    )
+    stiffness_peak_load: float = _quantity(
+        "N", "kN", "tyre load at which the cornering stiffness peaks (Pacejka p2 F_z0)"
+    )
+    friction_load_sensitivity: float = _quantity(
+        "dimensionless",
+        "",
+        "fall of mu per static load of extra load: mu = mu_0 (1 - k (F_z/F_z,static - 1))",
+        (lambda x: 0 <= x < 1, "expected 0 <= value < 1"),
+        default=0.0,
+    )
+    shape_factor: float = _quantity(
+        "dimensionless",
+        "",
+        "Magic-Formula shape factor C of the lateral-force curve",
+        (lambda x: 1 < x < 2, "expected 1 < value < 2"),
+        default=1.3,
+    )
+
+    def values(self) -> list[float]:
+        """The numeric parameters in `field_names` order."""
+        return [getattr(self, name) for name in self.field_names()]
+
+
+@dataclass(frozen=True)
+class TyreModel:
+    """Load-sensitive tyres of both axles (the ``[tyre]`` table with its ``front``/``rear`` overrides)."""
+
+    front: Tyre
+    rear: Tyre
+
+    def values(self) -> list[float]:
+        """Front then rear parameters, each in `Tyre.field_names` order (the model's tyre vector)."""
+        return [*self.front.values(), *self.rear.values()]
 
 
 @dataclass(frozen=True)
@@ -94,8 +160,13 @@ class Vehicle(_Validated):
         "rad/N", "rad/kN", "rear lateral-force compliance steer c_r", NON_NEGATIVE, default=0.0
     )
     gravity: float = _quantity("m/s**2", "m/s**2", "gravitational acceleration g", default=9.81)
+    #: The load-sensitive tyres (``[tyre]`` table, docs/tyres.md); None = the linear tyre of K, K_c above.
+    #: Not part of the numeric vehicle vector (`field_names`).
+    tyre: TyreModel | None = None
 
     def _check_consistency(self) -> None:
+        if self.tyre is not None and not isinstance(self.tyre, TyreModel):
+            raise InputError(f"vehicle.tyre = {self.tyre!r}: expected a TyreModel or None")
         if self.sprung_mass > self.mass:
             raise InputError(
                 f"vehicle.sprung_mass = {self.sprung_mass:g}: expected at most vehicle.mass = {self.mass:g}"

@@ -51,11 +51,11 @@ def rear_slip_angle(v, d, a_y) -> Expr:
     return force / v.cornering_stiffness_rear
 
 
-def steer_angle(v, d, speed, a_y, beta_front=None, beta_rear=None) -> Expr:
-    """Road-wheel steer delta = l/R + beta_f - beta_r - alpha_f + alpha_r + compliance steer [rad] (6.6').
+def understeer_angle(v, d, a_y, beta_front=None, beta_rear=None) -> Expr:
+    """delta - l/R = beta_f - beta_r - alpha_f + alpha_r + compliance steer [rad] (6.6'), independent of V.
 
     ``beta_front`` / ``beta_rear`` default to the linear-tyre slip angles; a nonlinear tyre model
-    passes its own. l/R = l a_y / V^2 in steady state.
+    passes its own.
     """
     beta_front = front_slip_angle(v, d, a_y) if beta_front is None else beta_front
     beta_rear = rear_slip_angle(v, d, a_y) if beta_rear is None else beta_rear
@@ -64,7 +64,16 @@ def steer_angle(v, d, speed, a_y, beta_front=None, beta_rear=None) -> Expr:
         v.compliance_steer_rear * tyre_lateral_force_rear(v, a_y)
     )
     roll_steer = (d.roll_steer_rear - d.roll_steer_front) * phi
-    return wheelbase(v) * a_y / speed**2 + beta_front - beta_rear + roll_steer + compliance
+    return beta_front - beta_rear + roll_steer + compliance
+
+
+def steer_angle(v, d, speed, a_y, beta_front=None, beta_rear=None) -> Expr:
+    """Road-wheel steer delta = l/R + beta_f - beta_r - alpha_f + alpha_r + compliance steer [rad] (6.6').
+
+    ``beta_front`` / ``beta_rear`` default to the linear-tyre slip angles; a nonlinear tyre model
+    passes its own. l/R = l a_y / V^2 in steady state.
+    """
+    return wheelbase(v) * a_y / speed**2 + understeer_angle(v, d, a_y, beta_front, beta_rear)
 
 
 def side_slip_angle(v, d, speed, a_y, beta_rear=None) -> Expr:
@@ -89,3 +98,13 @@ def inner_wheel_load_front(v, d, a_y) -> Expr:
 def inner_wheel_load_rear(v, d, a_y) -> Expr:
     """Load of the inner rear tyre, static load - Delta W_r [N] (section 4)."""
     return static_wheel_load_rear(v) - load_transfer_rear(v, d) * a_y
+
+
+def outer_wheel_load_front(v, d, a_y) -> Expr:
+    """Load of the outer front tyre, static load + Delta W_f [N] (section 4)."""
+    return static_wheel_load_front(v) + load_transfer_front(v, d) * a_y
+
+
+def outer_wheel_load_rear(v, d, a_y) -> Expr:
+    """Load of the outer rear tyre, static load + Delta W_r [N] (section 4)."""
+    return static_wheel_load_rear(v) + load_transfer_rear(v, d) * a_y

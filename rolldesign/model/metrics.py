@@ -1,8 +1,13 @@
 """The metric registry and its evaluation: every quantity users read, target or constrain.
 
 Each `Metric` names one equation of the model modules and its units. All metrics are compiled into
-one CasADi `Function` of (vehicle, design, speed, lateral acceleration); `evaluate` calls it, the
+one CasADi `Function` of (vehicle, design, speed, lateral acceleration, tyre); `evaluate` calls it, the
 optimiser calls it symbolically, so the numbers and the gradients come from the same graph.
+
+Two tyre models ("kinds") exist. ``"linear"``: the per-tyre K, K_c of the `Vehicle` (`METRICS`).
+``"load_sensitive"``: a car with a ``[tyre]`` table (docs/tyres.md); its metrics are those of the linear
+kind, with the per-a_y ones (slip and steer angles, the understeer gradient) from the nonlinear steady
+state of `nonlinear`, plus the tyre-only metrics of `TYRE_METRICS` (limit, limit balance, ...).
 """
 
 from __future__ import annotations
@@ -15,11 +20,11 @@ from functools import cache
 import casadi as ca
 import numpy as np
 
-from ..errors import InputError, RollInstabilityError
+from ..errors import ConvergenceError, InputError, LimitExceededError, RollInstabilityError
 from ..params import Design, Vehicle
-from ..units import to_si
-from . import cornering, geometry, handling
-from .symbols import design_values, symbols, vehicle_values
+from ..units import convert, to_si
+from . import cornering, geometry, handling, nonlinear
+from .symbols import design_values, symbols, tyre_symbols, vehicle_values
 
 
 @dataclass(frozen=True)
@@ -31,20 +36,27 @@ class Metric:
     display: str
     description: str
     expression: Callable[..., object]  # (v, d, speed, lateral_acceleration) -> SX
+    #: True for a load-sensitive-tyre metric: ``expression(v, d, speed, a_y, steady)`` with
+    #: ``steady`` a `nonlinear.SteadyState`.
+    tyre: bool = False
 
     @property
     def needs_speed(self) -> bool:
         """True when the value depends on the speed V."""
-        return _depends(self.name, symbols().speed)
+        return _depends(self, symbols().speed)
 
     @property
     def needs_lateral_acceleration(self) -> bool:
         """True when the value depends on the lateral acceleration a_y."""
-        return _depends(self.name, symbols().lateral_acceleration)
+        return _depends(self, symbols().lateral_acceleration)
 
 
 def _m(name, unit, display, description, expression) -> Metric:
     return Metric(name, unit, display, description, expression)
+
+
+def _t(name, unit, display, description, expression) -> Metric:
+    return Metric(name, unit, display, description, expression, tyre=True)
 
 
 PER_G = "N/(m/s**2)"
@@ -237,19 +249,135 @@ METRICS: dict[str, Metric] = {metric.name: metric for metric in _REGISTRY}
 #: Metrics that are defined only on one side of a sign change; `evaluate` leaves them out there.
 CONDITIONAL = {"characteristic_speed", "critical_speed"}
 
+_TYRE_REGISTRY: tuple[Metric, ...] = (
+    # per-a_y quantities of the linear kind, now from the nonlinear steady state
+    _t(
+        "understeer_gradient",
+        GRADIENT,
+        "deg/g",
+        "local understeer gradient d(delta - l/R)/d a_y at a_y (A' l at a_y = 0)",
+        lambda v, d, V, a, s: ca.jacobian(s.understeer_angle, a),
+    ),
+    _t("steer_angle", "rad", "deg", "road-wheel steer angle at a_y", lambda v, d, V, a, s: s.steer_angle(V)),
+    _t("front_slip_angle", "rad", "deg", "front tyre slip angle at a_y", lambda v, d, V, a, s: s.front_slip_angle),
+    _t("rear_slip_angle", "rad", "deg", "rear tyre slip angle at a_y", lambda v, d, V, a, s: s.rear_slip_angle),
+    _t(
+        "side_slip_angle",
+        "rad",
+        "deg",
+        "body side slip at the roll axis at a_y",
+        lambda v, d, V, a, s: s.side_slip_angle(V),
+    ),
+    # load-sensitive tyre only
+    _t(
+        "understeer_angle",
+        "rad",
+        "deg",
+        "delta - l/R at a_y (the handling diagram's ordinate)",
+        lambda v, d, V, a, s: s.understeer_angle,
+    ),
+    _t(
+        "outer_wheel_load_front",
+        "N",
+        "N",
+        "outer front tyre load at a_y",
+        lambda v, d, V, a, s: cornering.outer_wheel_load_front(v, d, a),
+    ),
+    _t(
+        "outer_wheel_load_rear",
+        "N",
+        "N",
+        "outer rear tyre load at a_y",
+        lambda v, d, V, a, s: cornering.outer_wheel_load_rear(v, d, a),
+    ),
+    _t(
+        "equivalent_cornering_stiffness_front",
+        "N/rad",
+        "kN/rad",
+        "front K_eq(a_y) per tyre: mean K of the two loaded tyres",
+        lambda v, d, V, a, s: s.equivalent_cornering_stiffness("front"),
+    ),
+    _t(
+        "equivalent_cornering_stiffness_rear",
+        "N/rad",
+        "kN/rad",
+        "rear K_eq(a_y) per tyre: mean K of the two loaded tyres",
+        lambda v, d, V, a, s: s.equivalent_cornering_stiffness("rear"),
+    ),
+    _t(
+        "lateral_acceleration_limit_front",
+        "m/s**2",
+        "g",
+        "a_y at which the front axle saturates",
+        lambda v, d, V, a, s: s.front_limit[1],
+    ),
+    _t(
+        "lateral_acceleration_limit_rear",
+        "m/s**2",
+        "g",
+        "a_y at which the rear axle saturates",
+        lambda v, d, V, a, s: s.rear_limit[1],
+    ),
+    _t(
+        "lateral_acceleration_limit",
+        "m/s**2",
+        "g",
+        "highest steady a_y (min of the axle limits)",
+        lambda v, d, V, a, s: s.lateral_acceleration_limit,
+    ),
+    _t(
+        "limit_balance",
+        "",
+        "",
+        "(a*_r - a*_f)/(a*_r + a*_f): > 0 front saturates first (understeer)",
+        lambda v, d, V, a, s: s.limit_balance,
+    ),
+)
+
+#: Metrics of the load-sensitive tyre that replace (same name) or add to `METRICS`.
+TYRE_METRICS: dict[str, Metric] = {metric.name: metric for metric in _TYRE_REGISTRY}
+
+#: The tyre model kinds and their metric registries, in display order.
+KINDS = ("linear", "load_sensitive")
+
+
+def registry(kind: str = "linear") -> dict[str, Metric]:
+    """Name -> `Metric` of one tyre model kind (the load-sensitive kind: linear names first, then new ones)."""
+    if kind == "linear":
+        return dict(METRICS)
+    if kind == "load_sensitive":
+        return {name: TYRE_METRICS.get(name, metric) for name, metric in METRICS.items()} | TYRE_METRICS
+    raise InputError(f"tyre model kind {kind!r}: expected one of {', '.join(KINDS)}")
+
+
+def metric_info(name: str) -> Metric:
+    """The `Metric` (units, description) of any metric name of any kind."""
+    return TYRE_METRICS.get(name) or METRICS[name]
+
+
+def _tyre_inputs(kind: str) -> tuple[object, ca.SX]:
+    """Tyre namespace and tyre vector symbol of a kind (an empty 0x1 vector for the linear kind)."""
+    if kind == "linear":
+        return None, ca.SX(0, 1)
+    return tyre_symbols()
+
 
 @cache
-def expressions() -> dict[str, ca.SX]:
-    """SX expression of every metric in the model symbols (built once)."""
+def expressions(kind: str = "linear") -> dict[str, ca.SX]:
+    """SX expression of every metric of a tyre model kind in the model symbols (built once)."""
     s = symbols()
-    return {
-        name: ca.SX(metric.expression(s.vehicle, s.design, s.speed, s.lateral_acceleration))
-        for name, metric in METRICS.items()
-    }
+    tyre, _ = _tyre_inputs(kind)
+    steady = nonlinear.SteadyState(s.vehicle, s.design, tyre, s.lateral_acceleration) if tyre else None
+    result = {}
+    for name, metric in registry(kind).items():
+        args = (s.vehicle, s.design, s.speed, s.lateral_acceleration)
+        result[name] = ca.SX(metric.expression(*args, steady) if metric.tyre else metric.expression(*args))
+    return result
 
 
-def _depends(name: str, sym: ca.SX) -> bool:
-    return bool(ca.depends_on(expressions()[name], sym))
+def _depends(metric: Metric, sym: ca.SX) -> bool:
+    kind = "load_sensitive" if metric.tyre else "linear"
+    return bool(ca.depends_on(expressions(kind)[metric.name], sym))
 
 
 @dataclass(frozen=True)
@@ -269,21 +397,28 @@ class CompiledModel:
 
 
 def tyre_kind(vehicle: Vehicle) -> str:
-    """Which tyre model describes this car ("linear": the per-tyre K, K_c of the `Vehicle`)."""
-    return "linear"
+    """Which tyre model describes this car.
+
+    ``"linear"``: the per-tyre K, K_c of the `Vehicle`; ``"load_sensitive"``: the car has a
+    ``[tyre]`` table (``vehicle.tyre``, docs/tyres.md).
+    """
+    return "linear" if vehicle.tyre is None else "load_sensitive"
 
 
 def tyre_values(vehicle: Vehicle) -> list[float]:
-    """Numeric tyre parameters for the ``tyre`` input of `CompiledModel.function` (none for linear)."""
-    return []
+    """Numeric tyre parameters for the ``tyre`` input of `CompiledModel.function` (none for linear).
+
+    Load-sensitive: the front `Tyre` fields then the rear ones, in `Tyre.field_names` order.
+    """
+    return [] if vehicle.tyre is None else vehicle.tyre.values()
 
 
 @cache
 def compiled_model(kind: str = "linear") -> CompiledModel:
     """The `CompiledModel` of a tyre model kind (built once per process)."""
     s = symbols()
-    tyre = ca.SX(0, 1)
-    exprs = expressions()
+    _, tyre = _tyre_inputs(kind)
+    exprs = expressions(kind)
     return CompiledModel(
         kind,
         tuple(exprs),
@@ -295,6 +430,57 @@ def compiled_model(kind: str = "linear") -> CompiledModel:
             ["metrics"],
         ),
     )
+
+
+@cache
+def _diagnostics_function() -> ca.Function:
+    """(vehicle, design, a_y, tyre) -> convergence residuals of the load-sensitive steady state."""
+    s = symbols()
+    names, tyre = tyre_symbols()
+    steady = nonlinear.SteadyState(s.vehicle, s.design, names, s.lateral_acceleration)
+    return ca.Function(
+        "rolldesign_tyre_diagnostics",
+        [s.vehicle_vector, s.design_vector, s.lateral_acceleration, tyre],
+        [steady.diagnostics()],
+    )
+
+
+#: Largest scaled residual `evaluate` accepts from the unrolled Newton solves.
+CONVERGENCE_TOLERANCE = 1e-7
+
+
+def check_steady_state(vehicle: Vehicle, design: Design, lateral_acceleration: float, result: dict) -> None:
+    """Raise unless the load-sensitive steady state at ``lateral_acceleration`` exists and was solved.
+
+    Raises
+    ------
+    ConvergenceError
+        When the limit solve did not converge to a force maximum (a car outside the model's range).
+    LimitExceededError
+        When |a_y| is above `lateral_acceleration_limit` (no steady state exists).
+    ConvergenceError
+        When the slip-angle solve did not converge (only within a hair of the limit).
+    """
+    args = (vehicle_values(vehicle), design_values(design), lateral_acceleration, tyre_values(vehicle))
+    residual = np.asarray(_diagnostics_function()(*args)).ravel()
+    slip, limit, curvature = residual[:2], residual[2:6], residual[6:]
+    if not (np.all(np.abs(limit) < CONVERGENCE_TOLERANCE) and np.all(curvature < 0)):
+        raise ConvergenceError(
+            f"the limit lateral acceleration could not be solved (scaled residuals {np.abs(limit).max():.2g}): "
+            "check the [tyre] table and the design"
+        )
+    limit_value = result["lateral_acceleration_limit"]
+    if abs(lateral_acceleration) > limit_value:
+        axle = "front" if result["limit_balance"] > 0 else "rear"
+        raise LimitExceededError(
+            f"lateral_acceleration = {convert(lateral_acceleration, 'm/s**2', 'g'):.4g} g: beyond the steady-state "
+            f"limit of {convert(limit_value, 'm/s**2', 'g'):.4g} g ({axle} axle saturates first), no steady state"
+        )
+    if not np.all(np.abs(slip) < CONVERGENCE_TOLERANCE):
+        raise ConvergenceError(
+            f"lateral_acceleration = {convert(lateral_acceleration, 'm/s**2', 'g'):.4g} g: the slip angles could not "
+            f"be solved this close to the limit of {convert(limit_value, 'm/s**2', 'g'):.4g} g"
+        )
 
 
 def model_for(vehicle: Vehicle) -> CompiledModel:
@@ -342,20 +528,34 @@ def evaluate(vehicle: Vehicle, design: Design, speed: object, lateral_accelerati
     Returns
     -------
     dict
-        Metric name -> SI value (see `METRICS` for units). ``oscillatory_yaw_mode`` is 1.0 when the
+        Metric name -> SI value (see `METRICS` and, for a car with load-sensitive tyres,
+        `TYRE_METRICS` for units). ``oscillatory_yaw_mode`` is 1.0 when the
         equivalent 2-DOF model has an oscillatory yaw mode (P'^2 > 0) and 0.0 otherwise; then
         ``natural_frequency`` and ``damping_ratio`` are NaN, documented as undefined.
         ``characteristic_speed`` is present only for an understeering car, ``critical_speed`` only for
-        an oversteering one.
+        an oversteering one. With load-sensitive tyres ``wheel_lift_front`` / ``wheel_lift_rear`` are
+        1.0 when that axle's inner tyre has lifted (section 4 load <= 0; it then makes no force) and
+        0.0 otherwise; the yaw-rate gain, natural frequency, damping and stability factors stay those
+        of the linearisation at a_y = 0.
 
     Raises
     ------
     RollInstabilityError
         When the body is statically unstable in roll (K_phi <= m_S g h_s): no metric is meaningful.
+    LimitExceededError
+        Load-sensitive tyres only: |a_y| is beyond `lateral_acceleration_limit` (no steady state).
+    ConvergenceError
+        Load-sensitive tyres only: a Newton solve did not converge (within a hair of the limit).
     """
     speed, a_y = operating_point(speed, lateral_acceleration)
     result = metric_values(vehicle, design, speed, a_y)
     check_roll_stability(result["effective_roll_stiffness"])
+    if tyre_kind(vehicle) == "load_sensitive":
+        check_steady_state(vehicle, design, a_y, result)
+        result["wheel_lift_front"] = float(
+            result["inner_wheel_load_front"] <= 0 or result["outer_wheel_load_front"] <= 0
+        )
+        result["wheel_lift_rear"] = float(result["inner_wheel_load_rear"] <= 0 or result["outer_wheel_load_rear"] <= 0)
     oscillatory = result["natural_frequency_squared"] > 0
     result["oscillatory_yaw_mode"] = float(oscillatory)
     if not oscillatory:

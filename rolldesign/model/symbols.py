@@ -14,7 +14,7 @@ from types import SimpleNamespace
 
 import casadi as ca
 
-from ..params import Design, Vehicle
+from ..params import Design, Tyre, Vehicle
 
 
 @dataclass(frozen=True)
@@ -51,3 +51,19 @@ def vehicle_values(vehicle: Vehicle) -> list[float]:
 def design_values(design: Design) -> list[float]:
     """Numeric values in the order of ``symbols().design_vector``."""
     return [getattr(design, name) for name in Design.field_names()]
+
+
+@lru_cache(maxsize=1)
+def tyre_symbols() -> tuple[SimpleNamespace, ca.SX]:
+    """SX symbols of the load-sensitive tyres: namespace ``(front=..., rear=...)`` and the stacked vector.
+
+    The vector is the front `Tyre` fields then the rear ones, in `Tyre.field_names` order
+    (`rolldesign.params.TyreModel.values`).
+    """
+    axles, vectors = {}, []
+    for axle in ("front", "rear"):
+        names = Tyre.field_names()
+        syms = [ca.SX.sym(f"tyre_{axle}_{name}") for name in names]
+        axles[axle] = SimpleNamespace(**dict(zip(names, syms)))
+        vectors.extend(syms)
+    return SimpleNamespace(**axles), ca.vertcat(*vectors)
