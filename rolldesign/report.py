@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 
-from .model.metrics import METRICS
+from .model.metrics import METRICS, TYRE_METRICS
 from .params import Design
 from .units import convert
 
@@ -24,7 +24,7 @@ def format_number(value: float) -> str:
 def metric_rows(result: Mapping[str, float]) -> list[tuple[str, str, str, str]]:
     """(name, value, display unit, description) for every metric in ``result``."""
     rows = []
-    for name, metric in METRICS.items():
+    for name, metric in (METRICS | TYRE_METRICS).items():
         if name in result:
             shown = display_value(result[name], metric.unit, metric.display)
             rows.append((name, format_number(shown), metric.display, metric.description))

@@ -1,10 +1,22 @@
 """The symbolic roll-handling model: equations (geometry, handling, cornering, three_dof) and metrics."""
 
-from .metrics import METRICS, CompiledModel, Metric, compiled_model, evaluate, expressions, model_for
+from .metrics import (
+    METRICS,
+    TYRE_METRICS,
+    CompiledModel,
+    Metric,
+    compiled_model,
+    evaluate,
+    expressions,
+    model_for,
+    tyre_kind,
+    tyre_values,
+)
 from .three_dof import StateSpace, state_space
 
 __all__ = [
     "METRICS",
+    "TYRE_METRICS",
     "CompiledModel",
     "Metric",
     "StateSpace",
@@ -13,4 +25,6 @@ __all__ = [
     "expressions",
     "model_for",
     "state_space",
+    "tyre_kind",
+    "tyre_values",
 ]
