@@ -2,8 +2,9 @@
 
 At a steady lateral acceleration a_y each axle must make the force equilibrium asks of it (front
 m a_y l_r / l, rear m a_y l_f / l, `cornering`). Its two tyres carry the loads of section 4,
-F_z,static -/+ Delta W a_y (the first is the left tyre, the inner one for a_y > 0), have the camber of
-section 5 and one common slip angle beta. The axle force F_L(beta) + F_R(beta) of `tyre` must equal
+F_z,static -/+ Delta W a_y (the first is the left tyre, the inner one for a_y > 0; past wheel lift the
+outer tyre carries the whole axle), have the camber of section 5 and one common slip angle beta. The
+axle force F_L(beta) + F_R(beta) of `tyre` must equal
 the required force: beta is solved by a fixed number of unrolled Newton steps, so it is an SX
 expression of the vehicle, design, tyre parameters and a_y, and its derivatives (for the understeer
 gradient and for IPOPT) are those of the implicit function at convergence.
@@ -42,9 +43,10 @@ AXLES = ("front", "rear")
 class AxleState:
     """One axle at a lateral acceleration: its tyres' parameters, loads, camber and required force.
 
-    Loads are per tyre [N] (section 4; ``inner_load`` is the left tyre, the inner one for a_y > 0, and
-    may be <= 0 past wheel lift); ``camber`` [rad] is common to both tyres; ``required_force`` [N] is
-    the lateral force of the whole axle that equilibrium needs.
+    Loads are per tyre [N] (section 4; ``inner_load`` is the left tyre, the inner one for a_y > 0; past
+    wheel lift it is ~0 and the outer tyre carries the axle, `tyre.axle_contact_loads`); ``camber``
+    [rad] is common to both tyres; ``required_force`` [N] is the lateral force of the whole axle that
+    equilibrium needs.
     """
 
     tyre: Any
@@ -97,6 +99,11 @@ class AxleState:
         return weighted / self.peak_force()
 
 
+def _loads(static, inner, outer, v, d, a_y) -> tuple[Expr, Expr, Expr]:
+    """Static load and the two tyre loads of section 4, held >= 0 past wheel lift (`tyre.axle_contact_loads`)."""
+    return static, *tyre.axle_contact_loads(static, inner(v, d, a_y), outer(v, d, a_y))
+
+
 def axle_state(v, d, t, axle: str, a_y) -> AxleState:
     """The `AxleState` of the ``"front"`` or ``"rear"`` axle at lateral acceleration ``a_y``.
 
@@ -107,9 +114,14 @@ def axle_state(v, d, t, axle: str, a_y) -> AxleState:
             t.front,
             v.cornering_stiffness_front,
             v.camber_stiffness_front,
-            geometry.static_wheel_load_front(v),
-            cornering.inner_wheel_load_front(v, d, a_y),
-            cornering.outer_wheel_load_front(v, d, a_y),
+            *_loads(
+                geometry.static_wheel_load_front(v),
+                cornering.inner_wheel_load_front,
+                cornering.outer_wheel_load_front,
+                v,
+                d,
+                a_y,
+            ),
             cornering.camber_angle_front(v, d, a_y),
             2 * cornering.tyre_lateral_force_front(v, a_y),
         )
@@ -118,9 +130,14 @@ def axle_state(v, d, t, axle: str, a_y) -> AxleState:
             t.rear,
             v.cornering_stiffness_rear,
             v.camber_stiffness_rear,
-            geometry.static_wheel_load_rear(v),
-            cornering.inner_wheel_load_rear(v, d, a_y),
-            cornering.outer_wheel_load_rear(v, d, a_y),
+            *_loads(
+                geometry.static_wheel_load_rear(v),
+                cornering.inner_wheel_load_rear,
+                cornering.outer_wheel_load_rear,
+                v,
+                d,
+                a_y,
+            ),
             cornering.camber_angle_rear(v, d, a_y),
             2 * cornering.tyre_lateral_force_rear(v, a_y),
         )

@@ -3,7 +3,8 @@
 ``t`` carries the `rolldesign.params.Tyre` fields by name (SX symbols or floats). Every function is
 smooth in all its arguments, so IPOPT can differentiate through it:
 
-- contact load      F = (F_z + sqrt(F_z^2 + eps^2)) / 2, eps = 1e-3 F_z,static (a lifted tyre carries ~0)
+- contact load      F = (F_z + sqrt(F_z^2 + eps^2)) / 2, eps = 1e-3 F_z,static (a tyre without load
+                    makes no force; `axle_contact_loads` keeps an axle's loads >= 0 past wheel lift)
 - cornering stiff.  K(F)   = K_static g(F / F_p) / g(F_static / F_p),  g(x) = 2x / (1 + x^2) = sin(2 atan x)
                     (Pacejka's p1 F_z0 sin(2 atan(F_z / (p2 F_z0))) with p2 F_z0 = F_p, normalised)
 - camber stiffness  K_c(F) = K_c,static F / F_static
@@ -33,8 +34,27 @@ def contact_load(load, static_load) -> Expr:
 
     A tyre whose load computed from section 4 is negative (wheel lift) carries no load and makes no force.
     """
-    eps = LOAD_SMOOTHING * static_load
-    return (load + ca.sqrt(load**2 + eps**2)) / 2
+    return _positive_part(load, LOAD_SMOOTHING * static_load)
+
+
+def _positive_part(x, width) -> Expr:
+    """Smooth max(x, 0): (x + sqrt(x^2 + width^2)) / 2."""
+    return (x + ca.sqrt(x**2 + width**2)) / 2
+
+
+def axle_contact_loads(static_load, inner_load, outer_load) -> tuple[Expr, Expr]:
+    """Tyre loads of an axle that respect its vertical equilibrium past wheel lift [N].
+
+    Section 4 gives F_static -/+ Delta W a_y; once Delta W a_y exceeds the static load the inner tyre
+    has lifted and the outer one carries the whole axle, 2 F_static. With x = Delta W a_y / F_static the
+    transfer is saturated smoothly and oddly, sat(x) = x - p(x - 1) + p(-x - 1), p a smooth positive part
+    of width 1e-3, so the loads F_static (1 -/+ sat(x)) sum to 2 F_static, equal section 4's to ~1e-7
+    before lift and have the same derivative at a_y = 0 to ~1e-7. The roll moment the lifted axle can
+    no longer carry is not moved to the other axle (section 4 has no such term).
+    """
+    x = (outer_load - inner_load) / (2 * static_load)
+    saturated = x - _positive_part(x - 1, LOAD_SMOOTHING) + _positive_part(-x - 1, LOAD_SMOOTHING)
+    return static_load * (1 - saturated), static_load * (1 + saturated)
 
 
 def stiffness_shape(t, load) -> Expr:
