@@ -44,6 +44,12 @@ def metrics_report(result: Mapping[str, float], speed: float, lateral_accelerati
     a_y = convert(lateral_acceleration, "m/s**2", "g")
     head = f"at V = {convert(speed, 'm/s', 'km/h'):.4g} km/h, a_y = {a_y:.3g} g"
     text = [head, format_table(metric_rows(result), ("metric", "value", "unit", "meaning"))]
+    for axle in ("front", "rear"):
+        if result.get(f"wheel_lift_{axle}"):
+            text.append(
+                f"note: the inner {axle} wheel has lifted (section 4 load {result[f'inner_wheel_load_{axle}']:.4g} N): "
+                "its tyre makes no force and the outer tyre carries the axle"
+            )
     if not result.get("oscillatory_yaw_mode", 1.0):
         text.append(
             "note: no oscillatory yaw mode at this speed (P'^2 = "

@@ -16,6 +16,7 @@ import rolldesign as rd
 from rolldesign.model import metrics, tyre
 from rolldesign.model.geometry import effective_roll_stiffness
 from rolldesign.model.symbols import design_values, symbols, vehicle_values
+from rolldesign.report import metrics_report
 
 G = 9.80665
 SEDAN_TYRES = ROOT / "rolldesign" / "examples" / "sedan_tyres.toml"
@@ -364,6 +365,7 @@ def test_inner_wheel_load_reaches_zero_at_the_section_4_wheel_lift_a_y():
     assert rd.evaluate(vehicle, design, 25.0, 0.99 * lift)["wheel_lift_rear"] == 0.0
     beyond = rd.evaluate(vehicle, design, 25.0, 1.05 * lift)
     assert beyond["inner_wheel_load_rear"] < 0 and beyond["wheel_lift_rear"] == 1.0
+    assert "note: the inner rear wheel has lifted" in metrics_report(beyond, 25.0, 1.05 * lift)
     # the lifted tyre makes no force, the outer tyre carries the whole axle (2 F_static): the axle's stiffness
     # is that tyre's alone (to the lifted tyre's residual ~1e-3 of the load from the smooth positive part)
     outer = tyre.cornering_stiffness(vehicle.tyre.rear, 60e3, static, 2 * static)
