@@ -4,20 +4,32 @@ Theory: ``docs/theory.md`` (M. Abe, Vehicle Handling Dynamics, ch. 6). Everythin
 strings ("65 kN*m/rad") are accepted at the edges.
 """
 
-from .errors import InputError, RolldesignError, RollInstabilityError, TransientError
+from .diagram import HandlingDiagram, handling_diagram
+from .errors import (
+    ConvergenceError,
+    InputError,
+    LimitExceededError,
+    RolldesignError,
+    RollInstabilityError,
+    TransientError,
+)
 from .files import load
-from .model import METRICS, StateSpace, evaluate, state_space
+from .model import METRICS, TYRE_METRICS, StateSpace, evaluate, state_space
 from .optimize import Constraint, Objective, Result, Study, Target, Variable, load_study, optimize
-from .params import Design, Vehicle
+from .params import Design, Tyre, TyreModel, Vehicle
 from .transient import frequency_response, modes, step_response, transient_metrics
 
 __version__ = "0.1.0"
 
 __all__ = [
     "METRICS",
+    "TYRE_METRICS",
     "Constraint",
+    "ConvergenceError",
     "Design",
+    "HandlingDiagram",
     "InputError",
+    "LimitExceededError",
     "Objective",
     "Result",
     "RollInstabilityError",
@@ -25,15 +37,18 @@ __all__ = [
     "StateSpace",
     "Study",
     "Target",
-    "Variable",
     "TransientError",
+    "Tyre",
+    "TyreModel",
+    "Variable",
     "Vehicle",
     "evaluate",
     "frequency_response",
+    "handling_diagram",
     "load",
     "load_study",
-    "optimize",
     "modes",
+    "optimize",
     "state_space",
     "step_response",
     "transient_metrics",

@@ -25,3 +25,11 @@ class TransientError(RolldesignError, ValueError):
     Raised for a car without a stable steady state (largest real eigenvalue >= 0), a roll-yaw mass
     matrix that is not positive definite, or a modal factorisation that did not converge.
     """
+
+
+class LimitExceededError(RolldesignError, ValueError):
+    """The lateral acceleration is beyond the car's steady-state limit: no steady state exists."""
+
+
+class ConvergenceError(RolldesignError, RuntimeError):
+    """A numerical solve of the nonlinear steady state did not converge (reported, never a silent NaN)."""

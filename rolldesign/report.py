@@ -6,7 +6,7 @@ import math
 from collections.abc import Mapping
 from functools import cache
 
-from .model.metrics import METRICS
+from .model.metrics import METRICS, TYRE_METRICS
 from .params import Design
 from .units import convert
 
@@ -31,7 +31,7 @@ def format_number(value: float) -> str:
 def metric_rows(result: Mapping[str, float]) -> list[tuple[str, str, str, str]]:
     """(name, value, display unit, description) for every metric in ``result``."""
     rows = []
-    for name, metric in METRICS.items():
+    for name, metric in (METRICS | TYRE_METRICS).items():
         if name in result:
             shown = display_value(result[name], metric.unit, metric.display)
             rows.append((name, format_number(shown), metric.display, metric.description))
@@ -51,6 +51,12 @@ def metrics_report(result: Mapping[str, float], speed: float, lateral_accelerati
     a_y = convert(lateral_acceleration, "m/s**2", "g")
     head = f"at V = {convert(speed, 'm/s', 'km/h'):.4g} km/h, a_y = {a_y:.3g} g"
     text = [head, format_table(metric_rows(result), ("metric", "value", "unit", "meaning"))]
+    for axle in ("front", "rear"):
+        if result.get(f"wheel_lift_{axle}"):
+            text.append(
+                f"note: the inner {axle} wheel has lifted (section 4 load {result[f'inner_wheel_load_{axle}']:.4g} N): "
+                "its tyre makes no force and the outer tyre carries the axle"
+            )
     if not result.get("oscillatory_yaw_mode", 1.0):
         text.append(
             "note: no oscillatory yaw mode at this speed (P'^2 = "
