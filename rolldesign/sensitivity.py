@@ -70,9 +70,9 @@ class Sensitivity:
 
     def table(self, metric: str, top: int | None = 12) -> str:
         """Ranked text table: elasticity and derivative in display units."""
-        from .model.metrics import METRICS
+        from .model.metrics import metric_info
 
-        info = METRICS[metric]
+        info = metric_info(metric)
         rows = []
         for name, derivative, elasticity in self.ranked(metric, top):
             p = _parameter_info(name)

@@ -15,7 +15,7 @@ import numpy as np
 
 from .errors import InputError
 from .files import suggest
-from .model.metrics import METRICS, CompiledModel, compiled_model, model_for, operating_point, tyre_values
+from .model.metrics import CompiledModel, compiled_model, metric_info, model_for, operating_point, tyre_values
 from .model.symbols import design_values, vehicle_values
 from .params import Design, Vehicle
 from .units import to_si
@@ -81,8 +81,8 @@ def sweep(
         only for grids of more than a million points.
     """
     speed, a_y = operating_point(speed, lateral_acceleration)
-    names = list(METRICS) if metrics is None else list(metrics)
     model: CompiledModel = model_for(vehicle)
+    names = list(model.names) if metrics is None else list(metrics)
     for name in names:
         if name not in model.names:
             raise InputError(f"metrics: unknown metric {name!r}{suggest(name, model.names)}")
@@ -152,7 +152,7 @@ def carpet_figure(result: Sweep, metrics: Sequence[str]):
     (x_name, x), (y_name, y) = result.axes.items()
     fig, axes = plt.subplots(1, len(metrics), figsize=(5.2 * len(metrics), 4.4), squeeze=False)
     for ax, name in zip(axes[0], metrics):
-        info = METRICS[name]
+        info = metric_info(name)
         z = display_value(result.metrics[name], info.unit, info.display)
         xs, x_unit = _display_axis(x_name, x)
         ys, y_unit = _display_axis(y_name, y)

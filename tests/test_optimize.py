@@ -24,21 +24,34 @@ def _holds(constraint: Constraint, value: float, tol: float = 1e-6) -> bool:
 
 
 def _reevaluate(study: Study, result) -> list[float]:
-    """Each constraint's metric at the returned design, through rd.evaluate (not the NLP graph)."""
+    """Each constraint's metric at the returned design, through rd.evaluate (not the NLP graph), on the
+    study's own vehicle (its tyres) with only the varied fields taken from the result."""
+    vehicle = study.vehicle.replace(roll_damping=result.vehicle.roll_damping)
     return [
-        rd.evaluate(result.vehicle, result.design, c.speed or 27.0, c.lateral_acceleration or 0.0)[c.metric]
+        rd.evaluate(vehicle, result.design, c.speed or 27.0, c.lateral_acceleration or 0.0)[c.metric]
         for c in study.constraints
     ]
 
 
-@pytest.mark.parametrize("path", [DEFAULT, STUDIES / "understeer_and_damping.toml"])
+@pytest.mark.parametrize(
+    "path",
+    [
+        DEFAULT,
+        STUDIES / "understeer_and_damping.toml",
+        STUDIES / "roll_balance_tyres.toml",
+        STUDIES / "transient_roll_damping.toml",
+    ],
+)
 def test_target_studies_hit_their_targets_and_hold_their_constraints(path):
     study = load_study(path)
     result = optimize(study)
     assert result.success and result.status == "Solve_Succeeded"
     assert result.iterations < 60
-    for target in result.targets:
+    vehicle = study.vehicle.replace(roll_damping=result.vehicle.roll_damping)
+    for target, spec in zip(result.targets, study.targets):
         assert target.achieved == pytest.approx(target.requested, rel=1e-3)
+        again = rd.evaluate(vehicle, result.design, spec.speed or 27.0, spec.lateral_acceleration or 0.0)
+        assert again[spec.metric] == pytest.approx(target.requested, rel=1e-3)
     for constraint, value in zip(study.constraints, _reevaluate(study, result)):
         assert _holds(constraint, value)
 
@@ -210,3 +223,26 @@ def test_post_optimal_sensitivities_match_finite_differences_of_resolves():
     h = 1e-4 * first.value
     moved = optimize(targets.replace(targets=(Target(first.metric, first.value + h), *targets.targets[1:])))
     assert cost.derivative == pytest.approx((moved.objective - base.objective) / h, rel=2e-2)
+
+
+def test_with_load_sensitive_tyres_the_split_moves_understeer_and_without_it_does_not():
+    study = load_study(STUDIES / "roll_balance_tyres.toml")
+    result = optimize(study)
+    split = dict(((result.targets[i].metric, name), d) for i, name, d in result.target_gradients)
+    per_percent = convert(split[("understeer_gradient", "roll_stiffness_split")], "rad/(m/s**2)", "deg/g") / 100
+    assert per_percent > 0.05  # deg/g of understeer at 0.6 g per % of front roll-stiffness share
+    assert "roll_stiffness_split" in result.report() and "How each variable moves each target" in result.report()
+    linear = optimize(study.replace(vehicle=study.vehicle.replace(tyre=None)))
+    split = dict(((linear.targets[i].metric, name), d) for i, name, d in linear.target_gradients)
+    assert split[("understeer_gradient", "roll_stiffness_split")] == 0.0
+
+
+def test_tyre_only_metric_on_a_linear_car_is_a_clear_error(sedan):
+    vehicle, design = sedan
+    with pytest.raises(rd.InputError, match="'lateral_acceleration_limit' needs load-sensitive tyres"):
+        Study(
+            vehicle,
+            design,
+            variables=(Variable("roll_steer_rear", 0, 0.1),),
+            constraints=(Constraint("lateral_acceleration_limit", min="0.8 g"),),
+        )

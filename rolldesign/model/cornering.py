@@ -100,6 +100,16 @@ def inner_wheel_load_rear(v, d, a_y) -> Expr:
     return static_wheel_load_rear(v) - load_transfer_rear(v, d) * a_y
 
 
+def wheel_lift_margin_front(v, d, a_y) -> Expr:
+    """Inner front tyre load as a share of its static load [-]: 1 = no transfer, 0 = lift (section 4)."""
+    return inner_wheel_load_front(v, d, a_y) / static_wheel_load_front(v)
+
+
+def wheel_lift_margin_rear(v, d, a_y) -> Expr:
+    """Inner rear tyre load as a share of its static load [-]: 1 = no transfer, 0 = lift (section 4)."""
+    return inner_wheel_load_rear(v, d, a_y) / static_wheel_load_rear(v)
+
+
 def outer_wheel_load_front(v, d, a_y) -> Expr:
     """Load of the outer front tyre, static load + Delta W_f [N] (section 4)."""
     return static_wheel_load_front(v) + load_transfer_front(v, d) * a_y

@@ -241,6 +241,20 @@ _REGISTRY: tuple[Metric, ...] = (
         "inner rear tyre load at a_y",
         lambda v, d, V, a: cornering.inner_wheel_load_rear(v, d, a),
     ),
+    _m(
+        "wheel_lift_margin_front",
+        "",
+        "%",
+        "inner front tyre load / static load at a_y (0: lift)",
+        lambda v, d, V, a: cornering.wheel_lift_margin_front(v, d, a),
+    ),
+    _m(
+        "wheel_lift_margin_rear",
+        "",
+        "%",
+        "inner rear tyre load / static load at a_y (0: lift)",
+        lambda v, d, V, a: cornering.wheel_lift_margin_rear(v, d, a),
+    ),
     # transient response of the 3-DOF model (theory section 8; docs/transient.md)
     _m(
         "yaw_natural_frequency",

@@ -7,10 +7,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from ..model.metrics import METRICS
+from ..model.metrics import metric_info
 from .result import Result
 from .solve import optimize
-from .study import Constraint, Objective, Study
+from .study import KNOWN_METRICS, Constraint, Objective, Study
 
 #: Small change penalty that makes each point of the front unique where the metrics leave freedom.
 REGULARISATION = 1e-6
@@ -73,7 +73,7 @@ def pareto(
         raise InputError(f"points = {points}: expected at least 2")
     first, second = _objective(first), _objective(second)
     for objective in (first, second):
-        if objective.metric is None or objective.metric not in METRICS:
+        if objective.metric is None or objective.metric not in KNOWN_METRICS:
             raise InputError(f"pareto: unknown metric {objective.metric!r}")
     base = study.replace(
         targets=(),
@@ -134,7 +134,7 @@ def pareto_figure(front: ParetoFront):
 
     from ..report import display_value
 
-    a, b = METRICS[front.first_objective.metric], METRICS[front.second_objective.metric]
+    a, b = metric_info(front.first_objective.metric), metric_info(front.second_objective.metric)
     x = display_value(front.first, a.unit, a.display)
     y = display_value(front.second, b.unit, b.display)
     fig, ax = plt.subplots(figsize=(6.4, 4.8))

@@ -14,7 +14,7 @@ from typing import ClassVar
 
 import casadi as ca
 
-from ..model.metrics import compiled_model
+from ..model.metrics import RESPONSE_METRICS, compiled_model
 from ..params import Design, Vehicle
 from .study import DERIVED_VARIABLES, VEHICLE_VARIABLES
 
@@ -24,6 +24,10 @@ ROLL_STABILITY_MARGIN = 0.05
 MIN_NATURAL_FREQUENCY_SQUARED = 1e-2
 #: Metrics that exist only while the equivalent 2-DOF model has an oscillatory yaw mode.
 NEEDS_OSCILLATORY_YAW = {"natural_frequency", "damping_ratio"}
+#: Guard: max real eigenvalue <= -this [1/s] wherever a step or frequency response is read.
+MIN_DECAY_RATE = 1e-2
+#: Guard (load-sensitive tyres): lateral_acceleration_limit >= this * |a_y| at every read.
+LIMIT_MARGIN = 1.01
 
 
 @dataclass(frozen=True)
@@ -39,10 +43,21 @@ class Structure:
 
     @property
     def guards(self) -> tuple[tuple[str, int | None], ...]:
-        """Implicit constraints: ("roll", None) always; ("yaw", i) for each constraint or target i
-        (numbered targets first, then constraints) that reads a metric needing an oscillatory yaw mode."""
+        """Implicit constraints, each (kind, read index); reads are numbered targets first, then
+        constraints, then the objective metric:
+
+        - ("roll", None): always, static roll stability;
+        - ("yaw", i): read i needs an oscillatory yaw mode of the equivalent 2-DOF model;
+        - ("stable", i): read i is a step or frequency response, which needs a stable 3-DOF car;
+        - ("limit", i): load-sensitive tyres: read i's lateral acceleration must be below the limit.
+        """
         reads = (*self.targets, *self.constraints, *([self.objective_metric] if self.objective_metric else []))
-        return (("roll", None), *(("yaw", i) for i, name in enumerate(reads) if name in NEEDS_OSCILLATORY_YAW))
+        guards: list[tuple[str, int | None]] = [("roll", None)]
+        guards += [("yaw", i) for i, name in enumerate(reads) if name in NEEDS_OSCILLATORY_YAW]
+        guards += [("stable", i) for i, name in enumerate(reads) if name in RESPONSE_METRICS]
+        if self.kind == "load_sensitive":
+            guards += [("limit", i) for i in range(len(reads))]
+        return tuple(guards)
 
 
 class _Parameters:
@@ -124,14 +139,23 @@ class Problem:
             sign = 1 if structure.objective_sense == "minimize" else -1
             f += sign * P["objective_weight"] * metric(structure.objective_metric, nt + nc) / P["objective_scale"]
         g = [value / P["constraint_scale"][i] for i, value in enumerate(constraint_values)]
-        self.guard_labels = []
+        self.guard_labels, self.guard_lower = [], []
         for kind, i in structure.guards:
             if kind == "roll":
                 g.append(metric("effective_roll_stiffness", 0, 1.0, 0.0) / metric("roll_stiffness_total", 0, 1.0, 0.0))
-                self.guard_labels.append(f"roll stability: K_phi' >= {ROLL_STABILITY_MARGIN:.0%} of K_phi")
-            else:
+                label, lower = f"roll stability: K_phi' >= {ROLL_STABILITY_MARGIN:.0%} of K_phi", ROLL_STABILITY_MARGIN
+            elif kind == "yaw":
                 g.append(metric("natural_frequency_squared", i, lateral_acceleration=0.0))
-                self.guard_labels.append("oscillatory yaw mode: P'^2 > 0")
+                label, lower = "oscillatory yaw mode: P'^2 > 0", MIN_NATURAL_FREQUENCY_SQUARED
+            elif kind == "stable":
+                g.append(-metric("max_real_eigenvalue", i, lateral_acceleration=0.0))
+                label, lower = "stable 3-DOF car: max real eigenvalue < 0", MIN_DECAY_RATE
+            else:
+                a_y = ca.fabs(P["lateral_acceleration"][i])
+                g.append(metric("lateral_acceleration_limit", i) - LIMIT_MARGIN * a_y)
+                label, lower = "steady state exists: a_y below the lateral-acceleration limit", 0.0
+            self.guard_labels.append(label)
+            self.guard_lower.append(lower)
         self.f, self.g = f, ca.vertcat(*g)
         self.n_constraints = nc
         self.objective = ca.Function("objective", [z, P.vector], [f])
@@ -157,15 +181,8 @@ class Problem:
             vehicle[vehicle_names.index(name)] = value[name]
         return ca.vertcat(*vehicle), ca.vertcat(*(design[name] for name in design_names))
 
-    def n_guards(self) -> int:
-        return len(self.guard_labels)
-
     def guard_bounds(self) -> tuple[list[float], list[float]]:
-        lower = [
-            ROLL_STABILITY_MARGIN if label.startswith("roll") else MIN_NATURAL_FREQUENCY_SQUARED
-            for label in self.guard_labels
-        ]
-        return lower, [ca.inf] * len(lower)
+        return list(self.guard_lower), [ca.inf] * len(self.guard_lower)
 
     def options(self, verbose: bool) -> dict:
         return {

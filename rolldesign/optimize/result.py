@@ -5,21 +5,21 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass, field
 
-from ..model.metrics import METRICS
+from ..model.metrics import metric_info
 from ..params import Design, Vehicle
-from ..report import display_value, format_number, format_table
+from ..report import display_factor, display_value, format_number, format_table
 from .study import OperatingPoint, variable_units
 
 
 def _shown(metric: str, value: float | None) -> str:
     if value is None:
         return "-"
-    info = METRICS[metric]
+    info = metric_info(metric)
     return format_number(display_value(value, info.unit, info.display))
 
 
 def _unit(metric: str) -> str:
-    return METRICS[metric].display
+    return metric_info(metric).display
 
 
 @dataclass(frozen=True)
@@ -124,6 +124,7 @@ class Result:
     conflicts: tuple[ConstraintResult, ...] = ()
     notes: tuple[str, ...] = field(default_factory=tuple)
     requirement_sensitivities: tuple[RequirementSensitivity, ...] = ()
+    target_gradients: tuple[tuple[int, str, float], ...] = ()  # (target index, variable, d metric / d variable, SI)
 
     def variable_value(self, name: str, which: str = "after") -> float:
         vehicle, design = (self.vehicle, self.design) if which == "after" else (self.baseline_vehicle, self.baseline)
@@ -163,6 +164,10 @@ class Result:
             "conflicts": [c.to_dict() for c in self.conflicts],
             "notes": list(self.notes),
             "requirement_sensitivities": [r.to_dict() for r in self.requirement_sensitivities],
+            "target_gradients": [
+                {"target": self.targets[i].metric, "variable": name, "derivative": _finite(value)}
+                for i, name, value in self.target_gradients
+            ],
             "iterations": self.iterations,
             "solve_time": self.solve_time,
             "starts": self.starts,
@@ -226,6 +231,27 @@ class Result:
             after = display_value(self.variable_value(name), unit, display)
             rows.append((name, format_number(before), format_number(after), display))
         lines += ["", "Design", format_table(rows, ("variable", "before", "after", "unit"))]
+        if self.target_gradients:
+            rows = []
+            for i, name, value in self.target_gradients:
+                target = self.targets[i]
+                unit, display, _ = variable_units(name)
+                info = metric_info(target.metric)
+                shown = value * display_factor(info.unit, info.display) / display_factor(unit, display)
+                rows.append(
+                    (
+                        target.metric,
+                        OperatingPoint(target.speed, target.lateral_acceleration).label(),
+                        name,
+                        format_number(shown),
+                        f"{info.display or '-'} per {display}",
+                    )
+                )
+            lines += [
+                "",
+                "How each variable moves each target at the returned design",
+                format_table(rows, ("target", "at", "variable", "derivative", "unit")),
+            ]
         costly = [r for r in self.requirement_sensitivities if abs(r.per_percent) > 1e-12][:6]
         if costly:
             rows = [(r.requirement, f"{r.per_percent:+.3g}") for r in costly]

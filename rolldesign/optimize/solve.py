@@ -10,7 +10,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..errors import InputError, RolldesignError
-from ..model.metrics import METRICS, evaluate, tyre_kind, tyre_values
+from ..model.metrics import evaluate, metric_info, tyre_kind, tyre_values
 from ..model.symbols import design_values, vehicle_values
 from ..params import Design, Vehicle
 from ..units import convert
@@ -113,9 +113,10 @@ def _numbers(study: Study, problem: Problem) -> _Numbers:
     return _Numbers(p, lbg, ubg, start, baseline_reads, t_scales, c_scales)
 
 
-def _decode(problem: Problem, z: np.ndarray, numbers: _Numbers) -> tuple[Vehicle, Design]:
+def _decode(study: Study, problem: Problem, z: np.ndarray, numbers: _Numbers) -> tuple[Vehicle, Design]:
+    """The car at a scaled decision vector (the study's vehicle with its varied fields, e.g. its tyres kept)."""
     vehicle_vec, design_vec = problem.car(z, numbers.p)
-    vehicle = Vehicle(**dict(zip(Vehicle.field_names(), np.asarray(vehicle_vec).ravel().tolist())))
+    vehicle = study.vehicle.replace(**dict(zip(Vehicle.field_names(), np.asarray(vehicle_vec).ravel().tolist())))
     design = Design(**dict(zip(Design.field_names(), np.asarray(design_vec).ravel().tolist())))
     return vehicle, design
 
@@ -223,7 +224,7 @@ def optimize(
 
 def _feasible(study: Study, problem: Problem, numbers: _Numbers, z: np.ndarray) -> bool:
     try:
-        vehicle, design = _decode(problem, z, numbers)
+        vehicle, design = _decode(study, problem, z, numbers)
         rows = _constraint_rows(study, vehicle, design, numbers, np.zeros(len(study.constraints)))
     except RolldesignError:  # e.g. a design outside the model's validity
         return False
@@ -277,7 +278,7 @@ def _result(
         elastic = _elastic(problem, numbers, z)
         if elastic is not None:
             z, lam_g = elastic, np.zeros_like(lam_g)
-    vehicle, design = _decode(problem, z, numbers)
+    vehicle, design = _decode(study, problem, z, numbers)
     constraints = _constraint_rows(study, vehicle, design, numbers, lam_g)
     conflicts = (
         ()
@@ -335,6 +336,17 @@ def _result(
         conflicts=conflicts,
         notes=tuple(notes),
         requirement_sensitivities=_requirement_sensitivities(study, problem, numbers, run) if success else (),
+        target_gradients=_target_gradients(study, problem, numbers, z),
+    )
+
+
+def _target_gradients(study: Study, problem: Problem, numbers: _Numbers, z: np.ndarray):
+    """d target metric / d variable (SI) at ``z``, from the exact Jacobian of the scaled residuals."""
+    jac = np.asarray(problem.target_jacobian(z, numbers.p)).reshape(len(study.targets), len(study.variables))
+    return tuple(
+        (i, v.name, float(jac[i, j] * numbers.target_scales[i] / v.scale))
+        for i in range(len(study.targets))
+        for j, v in enumerate(study.variables)
     )
 
 
@@ -391,7 +403,7 @@ def _elastic(problem: Problem, numbers: _Numbers, z0: np.ndarray) -> np.ndarray 
 
 
 def _bound_text(row: ConstraintResult) -> str:
-    info = METRICS[row.metric]
+    info = metric_info(row.metric)
     parts = []
     if row.min is not None:
         parts.append(f">= {display_of(row.metric, row.min)}")
@@ -402,7 +414,7 @@ def _bound_text(row: ConstraintResult) -> str:
 
 
 def display_of(metric: str, value: float) -> str:
-    info = METRICS[metric]
+    info = metric_info(metric)
     return f"{convert(value, info.unit or 'dimensionless', info.display or 'dimensionless'):.4g}"
 
 
@@ -410,7 +422,7 @@ def _conflict_message(
     study: Study, rows: list[ConstraintResult], conflicts: tuple[ConstraintResult, ...], z: np.ndarray
 ) -> str:
     missed = [
-        f"{_bound_text(c)} misses by {display_of(c.metric, c.violation)} {METRICS[c.metric].display}".rstrip()
+        f"{_bound_text(c)} misses by {display_of(c.metric, c.violation)} {metric_info(c.metric).display}".rstrip()
         for c in conflicts
     ]
     binding = [_bound_text(row) for row in rows if row.active and row not in conflicts]
@@ -444,7 +456,7 @@ def _target_notes(
     if not missed:
         return notes
     names = ", ".join(
-        f"{t.metric} (error {display_of(t.metric, t.error)} {METRICS[t.metric].display})".replace(" )", ")")
+        f"{t.metric} (error {display_of(t.metric, t.error)} {metric_info(t.metric).display})".replace(" )", ")")
         for t in missed
     )
     notes.append(f"targets not reached together: {names}")

@@ -14,9 +14,12 @@ from typing import Any
 
 from ..errors import InputError
 from ..files import build, check_keys, read_toml, suggest, vehicle_and_design
-from ..model.metrics import METRICS
+from ..model.metrics import METRICS, TYRE_METRICS, metric_info, registry, tyre_kind
 from ..params import Design, Vehicle
 from ..units import to_si
+
+#: Every metric name of every tyre model kind (a study checks its car's kind in `Study`).
+KNOWN_METRICS = {**METRICS, **TYRE_METRICS}
 
 #: Quantities a study can vary: every Design field, the derived roll-stiffness pair, and roll damping.
 DERIVED_VARIABLES = {
@@ -106,9 +109,11 @@ class OperatingPoint:
 
 
 def _metric_and_point(metric: str, speed: object, lateral_acceleration: object, where: str) -> OperatingPoint:
-    if metric not in METRICS:
-        raise InputError(f"{where}: unknown metric {metric!r}{suggest(str(metric), METRICS)}")
-    info = METRICS[metric]
+    if metric not in KNOWN_METRICS:
+        raise InputError(f"{where}: unknown metric {metric!r}{suggest(str(metric), KNOWN_METRICS)}")
+    # what a metric needs is its linear definition's (a_y = 0 is a meaningful default for the
+    # understeer gradient of a load-sensitive car, whose graph depends on a_y)
+    info = METRICS.get(metric) or TYRE_METRICS[metric]
     point_speed = None if speed is None else to_si(speed, "m/s", f"{where}.speed")
     if point_speed is not None and point_speed <= 0:
         raise InputError(f"{where}.speed = {point_speed:g}: expected a forward speed > 0")
@@ -139,7 +144,7 @@ class Target:
         point = _metric_and_point(self.metric, self.speed, self.lateral_acceleration, self.where)
         object.__setattr__(self, "speed", point.speed)
         object.__setattr__(self, "lateral_acceleration", point.lateral_acceleration)
-        object.__setattr__(self, "value", to_si(self.value, METRICS[self.metric].unit or "", f"{self.where}.value"))
+        object.__setattr__(self, "value", to_si(self.value, metric_info(self.metric).unit or "", f"{self.where}.value"))
         object.__setattr__(self, "weight", _finite_positive_weight(self.weight, f"{self.where}.weight"))
 
     @property
@@ -162,7 +167,7 @@ class Constraint:
         point = _metric_and_point(self.metric, self.speed, self.lateral_acceleration, self.where)
         object.__setattr__(self, "speed", point.speed)
         object.__setattr__(self, "lateral_acceleration", point.lateral_acceleration)
-        unit = METRICS[self.metric].unit or ""
+        unit = metric_info(self.metric).unit or ""
         for bound in ("min", "max"):
             value = getattr(self, bound)
             if value is not None:
@@ -237,6 +242,12 @@ class Study:
                 f"variables: {sorted(derived)[0]!r} and {sorted(direct)[0]!r} both set the roll stiffnesses; "
                 "use either front/rear or total/split"
             )
+        available = registry(tyre_kind(self.vehicle))
+        for item in (*self.targets, *self.constraints, self.objective):
+            if item.metric is not None and item.metric not in available:
+                raise InputError(
+                    f"metric {item.metric!r} needs load-sensitive tyres: add a [tyre] table to the car (docs/tyres.md)"
+                )
         if (
             not self.targets
             and not self.constraints
