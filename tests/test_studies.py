@@ -35,7 +35,8 @@ def test_abe_problems_prints_the_textbook_answers():
 
 @pytest.mark.parametrize(
     ("script", "figure"),
-    [("abe_fig_6_24.py", "fig_6_24.png"), ("pareto_understeer_damping.py", "pareto.png")],
+    [("abe_fig_6_24.py", "fig_6_24.png"), ("pareto_understeer_damping.py", "pareto.png"),
+     ("roll_balance.py", "roll_balance.png")],
 )
 def test_study_scripts_write_their_figures(tmp_path, script, figure):
     out = _run(script, "--out", str(tmp_path))
@@ -53,3 +54,19 @@ def test_notebook_is_stored_without_outputs_and_runs_end_to_end():
     assert not errors, errors
     images = [o for cell in code for o in cell.outputs if "image/png" in o.get("data", {})]
     assert len(images) >= 4
+
+
+def test_roll_balance_split_moves_understeer_only_with_load_sensitive_tyres(tmp_path):
+    import json
+
+    import numpy as np
+
+    _run("roll_balance.py", "--out", str(tmp_path))
+    data = json.loads((tmp_path / "roll_balance.json").read_text())["understeer_gradient_deg_per_g"]
+    for a_g in ("0.3", "0.6"):
+        linear = np.array(data[f"linear tyre at {a_g} g"])
+        assert np.ptp(linear) < 1e-9  # the split is invisible to the linear model
+        sensitive = np.array(data[f"load-sensitive tyre at {a_g} g"])
+        assert np.all(np.diff(sensitive) > 0)
+    rise = lambda key: data[key][-1] - data[key][0]
+    assert rise("load-sensitive tyre at 0.6 g") > 2 * rise("load-sensitive tyre at 0.3 g")
