@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import textbook_car
+from conftest import hand_matrices, random_cars, textbook_car
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
@@ -15,39 +15,8 @@ import rolldesign as rd
 
 @st.composite
 def cars(draw, roll_effects: bool = True):
-    f = lambda lo, hi: draw(st.floats(lo, hi, allow_nan=False))
-    mass = f(800, 3000)
-    vehicle = rd.Vehicle(
-        mass=mass,
-        sprung_mass=mass * f(0.75, 0.95),
-        yaw_inertia=mass * f(1.0, 2.5),
-        roll_inertia=mass * f(0.2, 0.6),
-        roll_yaw_product=mass * f(-0.05, 0.05) if roll_effects else 0.0,
-        cg_to_front_axle=f(0.9, 1.7),
-        cg_to_rear_axle=f(0.9, 1.7),
-        cg_height=f(0.35, 0.8),
-        track_front=f(1.3, 1.8),
-        track_rear=f(1.3, 1.8),
-        cornering_stiffness_front=f(2e4, 1.2e5),
-        cornering_stiffness_rear=f(2e4, 1.2e5),
-        camber_stiffness_front=f(0, 1e4),
-        camber_stiffness_rear=f(0, 1e4),
-        roll_damping=f(500, 1e4),
-        compliance_steer_front=f(0, 4e-6),
-        compliance_steer_rear=f(0, 4e-6),
-    )
-    rates = (lambda lo, hi: f(lo, hi)) if roll_effects else (lambda lo, hi: 0.0)
-    design = rd.Design(
-        roll_stiffness_front=f(1e4, 1.5e5),
-        roll_stiffness_rear=f(1e4, 1.5e5),
-        roll_centre_height_front=f(-0.05, 0.2),
-        roll_centre_height_rear=f(-0.05, 0.25),
-        camber_rate_front=rates(-1, 1),
-        camber_rate_rear=rates(-1, 1),
-        roll_steer_front=rates(-0.15, 0.15),
-        roll_steer_rear=rates(-0.15, 0.15),
-    )
-    speed = f(3.0, 60.0)
+    vehicle, design = draw(random_cars(roll_effects))
+    speed = draw(st.floats(3.0, 60.0, allow_nan=False))
     m = rd.evaluate(vehicle, design, speed) if _roll_stable(vehicle, design) else None
     assume(m is not None and abs(1 + m["equivalent_stability_factor"] * speed**2) > 0.05)
     return vehicle, design, speed
@@ -159,35 +128,7 @@ def test_state_space_matches_the_theory_sheet_assembled_by_hand():
         roll_steer_rear=0.04,
     )
     V = 22.0
-    v, d = vehicle, design
-    kf, kr, kcf, kcr = 60e3, 60e3, 6e3, 6e3
-    lf, lr = v.cg_to_front_axle, v.cg_to_rear_axle
-    hs = v.cg_height - (d.roll_centre_height_front * lr + d.roll_centre_height_rear * lf) / v.wheelbase
-    ms = v.sprung_mass
-    y_phi = d.roll_steer_front * kf + d.roll_steer_rear * kr - d.camber_rate_front * kcf - d.camber_rate_rear * kcr
-    n_phi = (
-        lf * d.roll_steer_front * kf
-        - lr * d.roll_steer_rear * kr
-        - lf * d.camber_rate_front * kcf
-        + lr * d.camber_rate_rear * kcr
-    )
-    M = np.array(
-        [
-            [v.mass * V, 0, 0, -ms * hs],
-            [0, v.yaw_inertia, 0, -v.roll_yaw_product],
-            [-ms * hs * V, -v.roll_yaw_product, 0, v.roll_inertia],
-            [0, 0, 1, 0],
-        ]
-    )
-    F = np.array(
-        [
-            [-2 * (kf + kr), -(v.mass * V + 2 * (lf * kf - lr * kr) / V), 2 * y_phi, 0],
-            [-2 * (lf * kf - lr * kr), -2 * (lf**2 * kf + lr**2 * kr) / V, 2 * n_phi, 0],
-            [0, ms * hs * V, -(d.roll_stiffness_total - ms * v.gravity * hs), -v.roll_damping],
-            [0, 0, 0, 1],
-        ]
-    )
-    H = np.array([2 * kf, 2 * lf * kf, 0, 0])
+    M, F, H = hand_matrices(vehicle, design, V)
     ss = rd.state_space(vehicle, design, V)
     np.testing.assert_allclose(ss.A, np.linalg.solve(M, F), rtol=1e-12, atol=1e-9)
     np.testing.assert_allclose(ss.B.ravel(), np.linalg.solve(M, H), rtol=1e-12)

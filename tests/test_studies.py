@@ -35,8 +35,11 @@ def test_abe_problems_prints_the_textbook_answers():
 
 @pytest.mark.parametrize(
     ("script", "figure"),
-    [("abe_fig_6_24.py", "fig_6_24.png"), ("pareto_understeer_damping.py", "pareto.png"),
-     ("roll_balance.py", "roll_balance.png")],
+    [
+        ("abe_fig_6_24.py", "fig_6_24.png"),
+        ("pareto_understeer_damping.py", "pareto.png"),
+        ("roll_balance.py", "roll_balance.png"),
+    ],
 )
 def test_study_scripts_write_their_figures(tmp_path, script, figure):
     out = _run(script, "--out", str(tmp_path))

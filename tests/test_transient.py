@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import scipy.integrate
 import scipy.linalg
-from conftest import SEDAN, textbook_car
+from conftest import SEDAN, hand_matrices, textbook_car
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
@@ -23,40 +23,6 @@ from rolldesign.errors import TransientError
 from rolldesign.model.geometry import effective_roll_stiffness, roll_arm
 from rolldesign.model.metrics import compiled_model
 from rolldesign.model.symbols import design_values, vehicle_values
-
-
-def hand_matrices(v, d, V):
-    """M, F, H of theory section 8 typed from the sheet (no compliance steer)."""
-    kf, kr, kcf, kcr = (
-        v.cornering_stiffness_front,
-        v.cornering_stiffness_rear,
-        v.camber_stiffness_front,
-        v.camber_stiffness_rear,
-    )
-    lf, lr, ms = v.cg_to_front_axle, v.cg_to_rear_axle, v.sprung_mass
-    hs = v.cg_height - (d.roll_centre_height_front * lr + d.roll_centre_height_rear * lf) / v.wheelbase
-    y_phi = d.roll_steer_front * kf + d.roll_steer_rear * kr - d.camber_rate_front * kcf - d.camber_rate_rear * kcr
-    n_phi = lf * d.roll_steer_front * kf - lr * d.roll_steer_rear * kr - lf * d.camber_rate_front * kcf
-    n_phi += lr * d.camber_rate_rear * kcr
-    ixz = v.roll_yaw_product
-    M = np.array(
-        [
-            [v.mass * V, 0, 0, -ms * hs],
-            [0, v.yaw_inertia, 0, -ixz],
-            [-ms * hs * V, -ixz, 0, v.roll_inertia],
-            [0, 0, 1, 0],
-        ]
-    )
-    F = np.array(
-        [
-            [-2 * (kf + kr), -(v.mass * V + 2 * (lf * kf - lr * kr) / V), 2 * y_phi, 0],
-            [-2 * (lf * kf - lr * kr), -2 * (lf**2 * kf + lr**2 * kr) / V, 2 * n_phi, 0],
-            [0, ms * hs * V, -(d.roll_stiffness_total - ms * v.gravity * hs), -v.roll_damping],
-            [0, 0, 0, 1],
-        ]
-    )
-    H = np.array([2 * kf, 2 * lf * kf, 0, 0])
-    return M, F, H
 
 
 @st.composite

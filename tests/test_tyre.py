@@ -7,7 +7,7 @@ import math
 import casadi as ca
 import numpy as np
 import pytest
-from conftest import ROOT, SEDAN, textbook_car
+from conftest import ROOT, SEDAN, random_cars, textbook_car
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import minimize_scalar
@@ -37,38 +37,10 @@ def tyred_cars(draw):
         friction_load_sensitivity=f(0, 0.4),
         shape_factor=f(1.1, 1.9),
     )
-    mass = f(800, 3000)
-    vehicle = rd.Vehicle(
-        mass=mass,
-        sprung_mass=mass * f(0.75, 0.95),
-        yaw_inertia=mass * f(1.0, 2.5),
-        roll_inertia=mass * f(0.2, 0.6),
-        cg_to_front_axle=f(0.9, 1.7),
-        cg_to_rear_axle=f(0.9, 1.7),
-        cg_height=f(0.35, 0.8),
-        track_front=f(1.3, 1.8),
-        track_rear=f(1.3, 1.8),
-        cornering_stiffness_front=f(2e4, 1.2e5),
-        cornering_stiffness_rear=f(2e4, 1.2e5),
-        camber_stiffness_front=f(0, 1e4),
-        camber_stiffness_rear=f(0, 1e4),
-        roll_damping=f(500, 1e4),
-        compliance_steer_front=f(0, 4e-6),
-        compliance_steer_rear=f(0, 4e-6),
-    )
+    vehicle, design = draw(random_cars())
     g_l = vehicle.mass * vehicle.gravity / (2 * vehicle.wheelbase)
     statics = g_l * vehicle.cg_to_rear_axle, g_l * vehicle.cg_to_front_axle
     vehicle = vehicle.replace(tyre=rd.TyreModel(axle(statics[0]), axle(statics[1])))
-    design = rd.Design(
-        roll_stiffness_front=f(1e4, 1.5e5),
-        roll_stiffness_rear=f(1e4, 1.5e5),
-        roll_centre_height_front=f(-0.05, 0.2),
-        roll_centre_height_rear=f(-0.05, 0.25),
-        camber_rate_front=f(-1, 1),
-        camber_rate_rear=f(-1, 1),
-        roll_steer_front=f(-0.15, 0.15),
-        roll_steer_rear=f(-0.15, 0.15),
-    )
     assume(effective_roll_stiffness(vehicle, design) > 0.05 * design.roll_stiffness_total)
     return vehicle, design, f(5.0, 50.0)
 

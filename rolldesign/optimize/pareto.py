@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -45,6 +46,11 @@ def _objective(spec: str | Objective) -> Objective:
     return spec if isinstance(spec, Objective) else Objective(metric=spec)
 
 
+def _regularised(objective: Objective) -> Objective:
+    """The objective with only the small change penalty that makes optima unique."""
+    return dataclasses.replace(objective, change_weight=REGULARISATION, weight=1.0)
+
+
 def _value(result: Result, objective: Objective) -> float:
     return result.metric_at(objective.metric, objective.point)
 
@@ -75,28 +81,9 @@ def pareto(
     for objective in (first, second):
         if objective.metric is None or objective.metric not in KNOWN_METRICS:
             raise InputError(f"pareto: unknown metric {objective.metric!r}")
-    base = study.replace(
-        targets=(),
-        objective=Objective(
-            change_weight=REGULARISATION,
-            metric=first.metric,
-            sense=first.sense,
-            speed=first.speed,
-            lateral_acceleration=first.lateral_acceleration,
-        ),
-    )
+    base = study.replace(targets=(), objective=_regularised(first))
     alone_first = optimize(base)
-    alone_second = optimize(
-        base.replace(
-            objective=Objective(
-                change_weight=REGULARISATION,
-                metric=second.metric,
-                sense=second.sense,
-                speed=second.speed,
-                lateral_acceleration=second.lateral_acceleration,
-            )
-        )
-    )
+    alone_second = optimize(base.replace(objective=_regularised(second)))
     for end, name in ((alone_first, first.metric), (alone_second, second.metric)):
         if not end.success:
             raise InputError(f"pareto: optimising {name} alone fails ({end.status}): {end.message}")
