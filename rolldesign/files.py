@@ -116,6 +116,32 @@ def vehicle_and_design(data: Mapping[str, Any], source: str) -> tuple[Vehicle, D
         raise InputError(f"{source}: {exc}") from None
 
 
+def car_of(data: Mapping[str, Any], source: str, base: Path | None = None) -> tuple[Vehicle, Design]:
+    """[vehicle] and [design] of a parsed file, or of the car file named by ``car = "..."``.
+
+    ``car`` is relative to ``base`` (the folder of the file that names it); a ``[design]`` table next
+    to it overrides part of that car's design, and ``[vehicle]`` must then be absent.
+    """
+    if "car" not in data:
+        return vehicle_and_design(data, source)
+    if not isinstance(data["car"], str):
+        raise InputError(f"{source}: car = {data['car']!r}: expected the path of a car file (a string)")
+    if "vehicle" in data:
+        raise InputError(f"{source}: give the vehicle either in [vehicle] or through car = ..., not both")
+    car_path = Path(data["car"])
+    if base is not None and not car_path.is_absolute():
+        car_path = base / car_path
+    vehicle, design = vehicle_and_design(read_toml(car_path), str(car_path))
+    if "design" in data:
+        if not isinstance(data["design"], Mapping):
+            raise InputError(f"{source}: [design] must be a table of key = value pairs")
+        try:
+            design = build(Design, {**design.to_dict(), **data["design"]}, "design")
+        except InputError as exc:
+            raise InputError(f"{source}: {exc}") from None
+    return vehicle, design
+
+
 def load(path: str | Path) -> tuple[Vehicle, Design]:
     """Read a car and its roll design from a TOML file.
 
@@ -135,4 +161,4 @@ def load(path: str | Path) -> tuple[Vehicle, Design]:
     InputError
         Missing file or table, unknown key (with the nearest valid key), wrong unit, impossible value.
     """
-    return vehicle_and_design(read_toml(path), str(path))
+    return car_of(read_toml(path), str(path), Path(path).parent)

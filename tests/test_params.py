@@ -124,3 +124,24 @@ def test_no_oscillatory_yaw_mode_is_flagged(sedan):
     ok = rd.evaluate(*sedan, 20.0)
     assert ok["oscillatory_yaw_mode"] == 1.0 and "critical_speed" not in ok
     assert ok["characteristic_speed"] == pytest.approx(1 / math.sqrt(ok["equivalent_stability_factor"]))
+
+
+def test_a_file_can_name_its_car_and_override_part_of_the_design(tmp_path):
+    path = tmp_path / "variant.toml"
+    path.write_text(f'car = "{SEDAN.as_posix()}"\n[design]\nroll_steer_rear = 0.08\n')
+    vehicle, design = rd.load(path)
+    base_vehicle, base_design = rd.load(SEDAN)
+    assert vehicle == base_vehicle
+    assert design == base_design.replace(roll_steer_rear=0.08)
+    path.write_text("car = 3\n")
+    with pytest.raises(rd.InputError, match="car = 3: expected the path of a car file"):
+        rd.load(path)
+    path.write_text(f'car = "{SEDAN.as_posix()}"\n[vehicle]\nmass = 1\n')
+    with pytest.raises(rd.InputError, match=r"either in \[vehicle\] or through car"):
+        rd.load(path)
+    path.write_text(f'car = "{SEDAN.as_posix()}"\n[design]\nroll_steer_raer = 0.08\n')
+    with pytest.raises(rd.InputError, match="did you mean 'roll_steer_rear'"):
+        rd.load(path)
+    path.write_text('car = "nowhere.toml"\n')
+    with pytest.raises(rd.InputError, match="nowhere.toml: no such file"):
+        rd.load(path)

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from ..files import build, check_keys, read_toml, suggest, vehicle_and_design
+from ..files import car_of, check_keys, read_toml, suggest
 from ..model.metrics import METRICS, TYRE_METRICS, metric_info, registry, tyre_kind
 from ..params import Design, Vehicle
 from ..units import to_si
@@ -282,8 +282,8 @@ _OBJECTIVE_KEYS = ("change_weight", "minimize", "maximize", "weight", "speed", "
 
 def study_from_dict(data: Mapping[str, Any], source: str = "study", base: Path | None = None) -> Study:
     """Build a `Study` from parsed TOML (see `load_study`)."""
+    vehicle, design = car_of(data, source, base)  # its errors name their file already
     try:
-        vehicle, design = _car(data, source, base)
         variables = []
         for name, bounds in _table(data.get("variables", {}), "[variables]").items():
             if not (isinstance(bounds, list) and len(bounds) == 2):
@@ -324,22 +324,6 @@ def _objective(table: Mapping[str, Any]) -> Objective:
         speed=table.get("speed"),
         lateral_acceleration=table.get("lateral_acceleration"),
     )
-
-
-def _car(data: Mapping[str, Any], source: str, base: Path | None) -> tuple[Vehicle, Design]:
-    """[vehicle] and [design] from the study, or from the file named by ``car = "..."``."""
-    if "car" not in data:
-        return vehicle_and_design(data, source)
-    car_path = Path(data["car"])
-    if base is not None and not car_path.is_absolute():
-        car_path = base / car_path
-    car = read_toml(car_path)
-    if "vehicle" in data:
-        raise InputError("give the vehicle either in [vehicle] or through car = ..., not both")
-    vehicle, design = vehicle_and_design(car, str(car_path))
-    if "design" in data:
-        design = build(Design, {**design.to_dict(), **_table(data["design"], "[design]")}, "design")
-    return vehicle, design
 
 
 def load_study(path: str | Path) -> Study:
