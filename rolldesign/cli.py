@@ -41,7 +41,7 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
     path = args.study or str(files("rolldesign") / "examples" / "default_study.toml")
     study = load_study(path)
     folder = output_folder(args.out) if args.out else None
-    result = optimize(study, starts=args.starts, seed=args.seed, verbose=args.verbose)
+    result = optimize(study, starts=args.starts, seed=args.seed, verbose=args.verbose, workers=args.workers)
     data = result.to_dict()
     if folder is not None:
         from .optimize.figures import design_change_figure
@@ -189,6 +189,7 @@ def build_parser() -> argparse.ArgumentParser:
     op.add_argument("--verbose", action="store_true", help="show IPOPT's iteration log")
     op.add_argument("--starts", type=_positive_int, default=1, help="number of starting points (multi-start)")
     op.add_argument("--seed", type=int, default=0, help="seed of the multi-start points")
+    op.add_argument("--workers", type=_positive_int, default=1, help="processes for the starts (many starts only)")
     op.set_defaults(run=_cmd_optimize)
 
     se = commands.add_parser("sensitivity", help="rank what each metric is most sensitive to (exact derivatives)")

@@ -246,3 +246,13 @@ def test_tyre_only_metric_on_a_linear_car_is_a_clear_error(sedan):
             variables=(Variable("roll_steer_rear", 0, 0.1),),
             constraints=(Constraint("lateral_acceleration_limit", min="0.8 g"),),
         )
+
+
+def test_multistart_in_worker_processes_gives_the_serial_answer():
+    study = load_study(DEFAULT)
+    serial = optimize(study, starts=4, seed=2)
+    parallel = optimize(study, starts=4, seed=2, workers=2)
+    assert parallel.objective == serial.objective
+    assert parallel.starts_reached == serial.starts_reached and parallel.design == serial.design
+    with pytest.raises(rd.InputError, match="workers = 0"):
+        optimize(study, starts=2, workers=0)

@@ -168,7 +168,12 @@ def _run(problem: Problem, numbers: _Numbers, z0: np.ndarray, verbose: bool) -> 
 
 
 def optimize(
-    study: Study, starts: int = 1, seed: int | None = 0, verbose: bool = False, initial: Result | None = None
+    study: Study,
+    starts: int = 1,
+    seed: int | None = 0,
+    verbose: bool = False,
+    initial: Result | None = None,
+    workers: int = 1,
 ) -> Result:
     """Solve a design study with IPOPT.
 
@@ -186,6 +191,9 @@ def optimize(
     initial
         Start from this earlier result's design instead of the baseline (a warm start along a
         continuation, e.g. a Pareto front). The change penalty still measures from the baseline.
+    workers
+        Solve the starting points in this many processes (each builds its own solver once); pays
+        off for many starts of an expensive study (`benchmarks/multistart.py`).
 
     Returns
     -------
@@ -199,11 +207,13 @@ def optimize(
     points = [numbers.start if initial is None else _scaled(study, initial)]
     if starts > 1:
         points += list(_latin_hypercube(starts - 1, len(study.variables), seed))
-    runs = []
-    for z0 in points:
-        run = _run(problem, numbers, z0, verbose)
-        feasible = run.converged and _feasible(study, problem, numbers, run.z)
-        runs.append((run, feasible))
+    if workers < 1:
+        raise InputError(f"workers = {workers}: expected at least 1")
+    if workers > 1 and len(points) > 1:
+        solved = _run_in_processes(study, points, workers)
+    else:
+        solved = [_run(problem, numbers, z0, verbose) for z0 in points]
+    runs = [(run, run.converged and _feasible(study, problem, numbers, run.z)) for run in solved]
     good = [run for run, ok in runs if ok]
     best = min(good or [run for run, _ in runs], key=lambda r: r.objective if math.isfinite(r.objective) else math.inf)
     reached = sum(abs(r.objective - best.objective) <= 1e-6 * max(1.0, abs(best.objective)) for r in good)
@@ -220,6 +230,28 @@ def optimize(
         total_iterations if starts > 1 else best.iterations,
         total_time,
     )
+
+
+def _solve_chunk(study: Study, points: list[np.ndarray]) -> list[_Solve]:
+    """Worker process: build (once per process) and solve from each starting point."""
+    problem = problem_for(structure_of(study))
+    numbers = _numbers(study, problem)
+    return [_run(problem, numbers, z0, False) for z0 in points]
+
+
+def _run_in_processes(study: Study, points: list[np.ndarray], workers: int) -> list[_Solve]:
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    chunks = [points[i::workers] for i in range(workers)]
+    context = multiprocessing.get_context("spawn")  # CasADi objects are not fork-safe to share
+    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+        results = list(pool.map(_solve_chunk, [study] * len(chunks), chunks))
+    order = [i for k in range(workers) for i in range(k, len(points), workers)]
+    solved: list[_Solve] = [None] * len(points)  # type: ignore[list-item]
+    for index, run in zip(order, (run for chunk in results for run in chunk)):
+        solved[index] = run
+    return solved
 
 
 def _feasible(study: Study, problem: Problem, numbers: _Numbers, z: np.ndarray) -> bool:
