@@ -18,7 +18,7 @@ from scipy.optimize import minimize
 
 from rolldesign.optimize import Target, load_study, optimize
 from rolldesign.optimize.problem import problem_for
-from rolldesign.optimize.solve import _numbers, structure_of
+from rolldesign.optimize.numbers import numbers_of, structure_of
 
 
 def _slsqp(problem, g_fn, numbers):
@@ -68,7 +68,7 @@ def main() -> None:
     g_fn = ca.Function("g", [problem.z, problem.params.vector], [problem.g])
     slsqp, agreement = [], []
     for s in studies[:: max(1, args.solves // 20)]:
-        numbers = _numbers(s, problem)
+        numbers = numbers_of(s, problem)
         tic = time.perf_counter()
         out = _slsqp(problem, g_fn, numbers)
         slsqp.append(time.perf_counter() - tic)
