@@ -17,8 +17,8 @@ import numpy as np
 from scipy.optimize import minimize
 
 from rolldesign.optimize import Target, load_study, optimize
-from rolldesign.optimize.problem import problem_for
 from rolldesign.optimize.numbers import numbers_of, structure_of
+from rolldesign.optimize.problem import problem_for
 
 
 def _slsqp(problem, g_fn, numbers):

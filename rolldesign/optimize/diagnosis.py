@@ -11,7 +11,7 @@ from ..errors import RolldesignError
 from ..model.metrics import metric_info
 from ..params import Design, Vehicle
 from ..units import convert
-from .numbers import BOUND_SNAP, CONSTRAINT_TOLERANCE, Numbers, Solve, decode, metric_at
+from .numbers import CONSTRAINT_TOLERANCE, Numbers, Solve, decode, metric_at, snap
 from .problem import Problem
 from .result import ConstraintResult, RequirementSensitivity, TargetResult
 from .study import OperatingPoint, Study
@@ -119,7 +119,7 @@ def elastic_design(problem: Problem, numbers: Numbers, z0: np.ndarray) -> np.nda
     if not solver.stats()["success"]:
         return None
     z = np.asarray(out["x"]).ravel()[: len(z0)]
-    return np.where(z < BOUND_SNAP, 0.0, np.where(z > 1 - BOUND_SNAP, 1.0, z))
+    return snap(z)
 
 
 def bound_text(row: ConstraintResult) -> str:

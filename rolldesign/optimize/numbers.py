@@ -149,6 +149,11 @@ class Solve:
     time: float
 
 
+def snap(z: np.ndarray) -> np.ndarray:
+    """Put scaled variables within `BOUND_SNAP` of a bound on it (IPOPT stays ~1e-9 inside bounds)."""
+    return np.where(z < BOUND_SNAP, 0.0, np.where(z > 1 - BOUND_SNAP, 1.0, z))
+
+
 def run_ipopt(problem: Problem, numbers: Numbers, z0: np.ndarray, verbose: bool) -> Solve:
     solver = problem.verbose_solver if verbose else problem.solver
     tic = time.perf_counter()
@@ -156,7 +161,7 @@ def run_ipopt(problem: Problem, numbers: Numbers, z0: np.ndarray, verbose: bool)
     elapsed = time.perf_counter() - tic
     stats = solver.stats()
     z = np.asarray(out["x"]).ravel()
-    z = np.where(z < BOUND_SNAP, 0.0, np.where(z > 1 - BOUND_SNAP, 1.0, z))  # IPOPT stays ~1e-9 inside bounds
+    z = snap(z)
     return Solve(
         z,
         float(out["f"]),
