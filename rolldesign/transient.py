@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import TransientError
-from .model import geometry, handling
+from .model import geometry, handling, three_dof
 from .model.metrics import (
     MODE_METRICS,
     RESPONSE_METRICS,
@@ -60,15 +60,10 @@ class Modes:
         return self.max_real_eigenvalue < 0
 
 
-def _reduced_roll_inertia(vehicle: Vehicle, design: Design) -> float:
-    ms_hs = vehicle.sprung_mass * geometry.roll_arm(vehicle, design)
-    return vehicle.roll_inertia - ms_hs**2 / vehicle.mass - vehicle.roll_yaw_product**2 / vehicle.yaw_inertia
-
-
 def _checked_values(vehicle: Vehicle, design: Design, speed: object) -> tuple[float, dict[str, float]]:
     speed, _ = operating_point(speed)
     check_roll_stability(geometry.effective_roll_stiffness(vehicle, design))
-    reduced = _reduced_roll_inertia(vehicle, design)
+    reduced = three_dof.reduced_roll_inertia(vehicle, design)
     if not reduced > 0:
         raise TransientError(
             f"roll_inertia = {vehicle.roll_inertia:g} kg*m**2 is too small for this roll arm: "

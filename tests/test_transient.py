@@ -272,3 +272,16 @@ def test_cli_response_bad_input_exits_2():
     )
     assert proc.returncode == 2 and "wrong unit" in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1 and proc.stdout == ""
+
+
+def test_an_inconsistent_roll_inertia_is_flagged_in_evaluate_never_a_number():
+    vehicle, design = rd.load(SEDAN)
+    # I_phi about the roll axis must exceed (m_S h_s)^2 / m; 150 kg m^2 with h_s = 0.45 m does not
+    thin = vehicle.replace(roll_inertia=150.0)
+    m = rd.evaluate(thin, design, 25.0)
+    assert m["reduced_roll_inertia"] == pytest.approx(150.0 - (1350 * m["roll_arm"]) ** 2 / 1500, rel=1e-12)
+    assert m["roll_inertia_consistent"] == 0.0 and m["modes_converged"] == 0.0
+    assert all(math.isnan(m[name]) for name in ("yaw_natural_frequency", "yaw_rate_overshoot", "roll_damping_ratio"))
+    assert rd.evaluate(vehicle, design, 25.0)["roll_inertia_consistent"] == 1.0
+    with pytest.raises(TransientError, match="too small for this roll arm"):
+        transient.transient_metrics(thin, design, 25.0)

@@ -23,7 +23,7 @@ import numpy as np
 from ..errors import ConvergenceError, InputError, LimitExceededError, RollInstabilityError
 from ..params import Design, Vehicle
 from ..units import convert, to_si
-from . import cornering, frequency, geometry, handling, modes, nonlinear, step
+from . import cornering, frequency, geometry, handling, modes, nonlinear, step, three_dof
 from .symbols import design_values, symbols, tyre_symbols, vehicle_values
 
 
@@ -283,6 +283,13 @@ _REGISTRY: tuple[Metric, ...] = (
         "",
         "3-DOF roll-mode damping ratio",
         lambda v, d, V, a: modes.roll_damping_ratio(v, d, V),
+    ),
+    _m(
+        "reduced_roll_inertia",
+        "kg*m**2",
+        "kg*m**2",
+        "I_phi - (m_S h_s)^2/m - I_xz^2/I (must be > 0 for the 3-DOF model)",
+        lambda v, d, V, a: three_dof.reduced_roll_inertia(v, d),
     ),
     _m(
         "max_real_eigenvalue",
@@ -718,13 +725,17 @@ def evaluate(vehicle: Vehicle, design: Design, speed: object, lateral_accelerati
 
 
 def flag_transient(result: dict[str, float]) -> None:
-    """Add ``modes_converged`` and ``directionally_stable`` (1.0/0.0); blank what they invalidate.
+    """Add ``roll_inertia_consistent``, ``modes_converged`` and ``directionally_stable`` (1.0/0.0);
+    blank what they invalidate.
 
-    When the modal factorisation did not converge (``mode_residual`` above
-    `modes.RESIDUAL_TOLERANCE`), every mode, step and frequency metric is set to NaN; when the car has
-    no stable steady state (``max_real_eigenvalue >= 0``) the step and frequency metrics are NaN.
+    When the mass matrix is not positive definite (``reduced_roll_inertia`` <= 0) or the modal
+    factorisation did not converge (``mode_residual`` above `modes.RESIDUAL_TOLERANCE`), every mode,
+    step and frequency metric is set to NaN; when the car has no stable steady state
+    (``max_real_eigenvalue >= 0``) the step and frequency metrics are NaN.
     """
-    converged = result["mode_residual"] < modes.RESIDUAL_TOLERANCE
+    consistent = result["reduced_roll_inertia"] > 0
+    result["roll_inertia_consistent"] = float(consistent)
+    converged = consistent and result["mode_residual"] < modes.RESIDUAL_TOLERANCE
     result["modes_converged"] = float(converged)
     if not converged:
         for name in (*MODE_METRICS, *RESPONSE_METRICS):

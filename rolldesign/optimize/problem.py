@@ -14,7 +14,7 @@ from typing import ClassVar
 
 import casadi as ca
 
-from ..model.metrics import RESPONSE_METRICS, compiled_model
+from ..model.metrics import MODE_METRICS, RESPONSE_METRICS, compiled_model
 from ..params import Design, Vehicle
 from .study import DERIVED_VARIABLES, VEHICLE_VARIABLES
 
@@ -48,12 +48,15 @@ class Structure:
 
         - ("roll", None): always, static roll stability;
         - ("yaw", i): read i needs an oscillatory yaw mode of the equivalent 2-DOF model;
+        - ("inertia", None): a 3-DOF mode or response is read: a positive-definite mass matrix;
         - ("stable", i): read i is a step or frequency response, which needs a stable 3-DOF car;
         - ("limit", i): load-sensitive tyres: read i's lateral acceleration must be below the limit.
         """
         reads = (*self.targets, *self.constraints, *([self.objective_metric] if self.objective_metric else []))
         guards: list[tuple[str, int | None]] = [("roll", None)]
         guards += [("yaw", i) for i, name in enumerate(reads) if name in NEEDS_OSCILLATORY_YAW]
+        if any(name in MODE_METRICS or name in RESPONSE_METRICS for name in reads):
+            guards.append(("inertia", None))
         guards += [("stable", i) for i, name in enumerate(reads) if name in RESPONSE_METRICS]
         if self.kind == "load_sensitive":
             guards += [("limit", i) for i in range(len(reads))]
@@ -147,6 +150,12 @@ class Problem:
             elif kind == "yaw":
                 g.append(metric("natural_frequency_squared", i, lateral_acceleration=0.0))
                 label, lower = "oscillatory yaw mode: P'^2 > 0", MIN_NATURAL_FREQUENCY_SQUARED
+            elif kind == "inertia":
+                g.append(
+                    metric("reduced_roll_inertia", 0, 1.0, 0.0)
+                    / P["vehicle"][Vehicle.field_names().index("roll_inertia")]
+                )
+                label, lower = "positive-definite 3-DOF mass matrix: reduced roll inertia >= 1 % of I_phi", 0.01
             elif kind == "stable":
                 g.append(-metric("max_real_eigenvalue", i, lateral_acceleration=0.0))
                 label, lower = "stable 3-DOF car: max real eigenvalue < 0", MIN_DECAY_RATE
