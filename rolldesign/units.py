@@ -17,13 +17,13 @@ import pint
 
 from .errors import InputError
 
-_STANDALONE_G = re.compile(r"(?<![A-Za-z_0-9.])g(?![A-Za-z_0-9])")
-_STANDALONE_HZ = re.compile(r"(?<![A-Za-z_0-9])Hz(?![A-Za-z_0-9])")
+_STANDALONE_G = re.compile(r"(?<![A-Za-z_])g(?![A-Za-z_0-9])")
+_STANDALONE_HZ = re.compile(r"(?<![A-Za-z_])(k|M|m)?Hz(?![A-Za-z_0-9])")
 
 
 def _engineering_units(text: str) -> str:
     text = _STANDALONE_G.sub("g_n", text)
-    return _STANDALONE_HZ.sub("(cycle/s)", text)
+    return _STANDALONE_HZ.sub(lambda m: f"({m.group(1) or ''}cycle/s)", text)
 
 
 @lru_cache(maxsize=1)

@@ -145,3 +145,21 @@ def test_a_file_can_name_its_car_and_override_part_of_the_design(tmp_path):
     path.write_text('car = "nowhere.toml"\n')
     with pytest.raises(rd.InputError, match="nowhere.toml: no such file"):
         rd.load(path)
+
+
+@pytest.mark.parametrize(
+    ("text", "unit", "expected"),
+    [
+        ("0.7g", "m/s**2", 0.7 * 9.80665),
+        ("0.7 g", "m/s**2", 0.7 * 9.80665),
+        ("4deg/g", "rad/(m/s**2)", math.radians(4) / 9.80665),
+        ("1.1Hz", "rad/s", 2 * math.pi * 1.1),
+        ("5 kHz", "rad/s", 2 * math.pi * 5000),
+        ("100km/h", "m/s", 100 / 3.6),
+        ("1500kg", "kg", 1500.0),
+    ],
+)
+def test_unit_strings_written_without_spaces_mean_the_same(text, unit, expected):
+    from rolldesign.units import to_si
+
+    assert to_si(text, unit, "x") == pytest.approx(expected, rel=1e-12)
