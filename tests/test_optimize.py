@@ -256,3 +256,19 @@ def test_multistart_in_worker_processes_gives_the_serial_answer():
     assert parallel.starts_reached == serial.starts_reached and parallel.design == serial.design
     with pytest.raises(rd.InputError, match="workers = 0"):
         optimize(study, starts=2, workers=0)
+
+
+def test_a_study_beyond_the_reachable_limit_is_reported_not_raised():
+    vehicle, design = rd.load(ROOT / "rolldesign" / "examples" / "sedan_tyres.toml")
+    study = Study(
+        vehicle,
+        design,
+        variables=(Variable("roll_stiffness_split", 0.4, 0.75), Variable("roll_centre_height_rear", 0.0, 0.2)),
+        constraints=(Constraint("understeer_gradient", max="8 deg/g", lateral_acceleration="0.99 g"),),
+    )
+    result = optimize(study)
+    assert not result.success
+    assert "validity guards" in result.message and "lateral-acceleration limit" in result.message
+    row = result.constraints[0]
+    assert math.isnan(row.value) and math.isnan(row.baseline) and not row.active
+    assert result.to_dict()["constraints"][0]["value"] is None

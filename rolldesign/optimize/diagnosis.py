@@ -11,7 +11,7 @@ from ..errors import RolldesignError
 from ..model.metrics import metric_info
 from ..params import Design, Vehicle
 from ..units import convert
-from .numbers import CONSTRAINT_TOLERANCE, Numbers, Solve, decode, metric_at, snap
+from .numbers import CONSTRAINT_TOLERANCE, Numbers, Solve, baseline_read, decode, snap
 from .problem import Problem
 from .result import ConstraintResult, RequirementSensitivity, TargetResult
 from .study import OperatingPoint, Study
@@ -35,12 +35,12 @@ def constraint_rows(
     nt = len(study.targets)
     rows = []
     for i, c in enumerate(study.constraints):
-        value = metric_at(vehicle, design, c.metric, c.point)
+        value = baseline_read(vehicle, design, c.metric, c.point)  # NaN where the design has no such value
         margins = [value - c.min if c.min is not None else math.inf, c.max - value if c.max is not None else math.inf]
-        margin = min(margins)
+        margin = min(margins) if math.isfinite(value) else -math.inf
         scale = numbers.constraint_scales[i]
         multiplier = float(lam_g[i]) / scale
-        active = abs(margin) <= 1e-5 * scale or abs(multiplier) * scale > 1e-8
+        active = math.isfinite(value) and (abs(margin) <= 1e-5 * scale or abs(multiplier) * scale > 1e-8)
         margin = 0.0 if abs(margin) <= CONSTRAINT_TOLERANCE * scale else margin
         rows.append(
             ConstraintResult(

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..errors import RolldesignError
 from ..model.metrics import evaluate, tyre_kind, tyre_values
 from ..model.symbols import design_values, vehicle_values
 from ..params import Design, Vehicle
@@ -60,6 +61,15 @@ def metric_at(vehicle: Vehicle, design: Design, metric: str, point: OperatingPoi
     return evaluated(vehicle, design, point.speed or DEFAULT_SPEED, point.lateral_acceleration or 0.0)[metric]
 
 
+def baseline_read(vehicle: Vehicle, design: Design, metric: str, point: OperatingPoint) -> float:
+    """A metric of the baseline, or NaN where the baseline has none (e.g. beyond its limit): the
+    optimiser may well find designs that do, so this is not an error; reports show it as undefined."""
+    try:
+        return metric_at(vehicle, design, metric, point)
+    except RolldesignError:
+        return math.nan
+
+
 def scale_of(*candidates: float | None) -> float:
     for value in candidates:
         if value is not None and math.isfinite(value) and abs(value) > 1e-12:
@@ -83,7 +93,7 @@ class Numbers:
 def numbers_of(study: Study, problem: Problem) -> Numbers:
     vehicle, design = study.vehicle, study.design
     items = reads(study)
-    baseline_reads = [metric_at(vehicle, design, metric, point) for metric, point in items]
+    baseline_reads = [baseline_read(vehicle, design, metric, point) for metric, point in items]
     nt = len(study.targets)
     lower = [v.lower for v in study.variables]
     upper = [v.upper for v in study.variables]

@@ -7,17 +7,17 @@ import math
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, RolldesignError
 from . import diagnosis
 from .numbers import (
     CONSTRAINT_TOLERANCE,
     DEFAULT_SPEED,
     Numbers,
     Solve,
+    baseline_read,
     decode,
     evaluated,
     latin_hypercube,
-    metric_at,
     numbers_of,
     reads,
     run_ipopt,
@@ -128,10 +128,9 @@ def _result(
     solve_time: float,
 ) -> Result:
     z, lam_g = run.z, run.lam_g
-    if not feasible and study.constraints:
-        elastic = diagnosis.elastic_design(problem, numbers, z)
-        if elastic is not None:
-            z, lam_g = elastic, np.zeros_like(lam_g)
+    elastic = diagnosis.elastic_design(problem, numbers, z) if not feasible and study.constraints else None
+    if elastic is not None:
+        z, lam_g = elastic, np.zeros_like(lam_g)
     vehicle, design = decode(study, problem, z, numbers)
     constraints = diagnosis.constraint_rows(study, vehicle, design, numbers, lam_g)
     conflicts = (
@@ -149,7 +148,7 @@ def _result(
             t.speed,
             t.lateral_acceleration,
             t.value,
-            metric_at(vehicle, design, t.metric, t.point),
+            baseline_read(vehicle, design, t.metric, t.point),  # NaN where the design has none
             numbers.baseline_reads[i],
             t.weight,
         )
@@ -158,16 +157,21 @@ def _result(
     success = run.converged and feasible
     if success:
         message = ""
-    elif conflicts:
+    elif conflicts and elastic is not None:
         message = diagnosis.conflict_message(study, constraints, conflicts, z)
+    elif not feasible and study.constraints:
+        message = (
+            f"IPOPT: {run.status}; not even the least-violation problem solves within the model's validity "
+            f"guards ({'; '.join(dict.fromkeys(problem.guard_labels))}): the design shown is not feasible"
+        )
     elif not run.converged:
         message = f"IPOPT did not converge ({run.status}): the design shown is the last iterate, not an optimum"
     else:
         message = "IPOPT converged but a constraint fails on re-evaluation: the design is not feasible"
     notes = diagnosis.target_notes(study, problem, numbers, z, targets)
     point = _report_point(study)
-    before = dict(evaluated(study.vehicle, study.design, point.speed, point.lateral_acceleration))
-    after = dict(evaluated(vehicle, design, point.speed, point.lateral_acceleration))
+    before = _metrics_or_empty(study.vehicle, study.design, point)
+    after = _metrics_or_empty(vehicle, design, point)
     return Result(
         success=success,
         status=run.status,
@@ -192,6 +196,14 @@ def _result(
         requirement_sensitivities=diagnosis.requirement_sensitivities(study, problem, numbers, run) if success else (),
         target_gradients=diagnosis.target_gradients(study, problem, numbers, z),
     )
+
+
+def _metrics_or_empty(vehicle, design, point: OperatingPoint) -> dict[str, float]:
+    """Every metric at the report point, or {} where the car has no steady state there."""
+    try:
+        return dict(evaluated(vehicle, design, point.speed, point.lateral_acceleration))
+    except RolldesignError:
+        return {}
 
 
 def _report_point(study: Study) -> OperatingPoint:
