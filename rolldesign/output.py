@@ -46,8 +46,8 @@ def write_json(path: str | Path, value: Any) -> Path:
     return write_atomic(path, json.dumps(value, indent=2, allow_nan=False) + "\n")
 
 
-def save_figure(figure, path: str | Path, **kwargs: Any) -> Path:
-    """Save a matplotlib figure atomically (format from the suffix) and close it."""
+def save_figure(figure, path: str | Path, close: bool = True, **kwargs: Any) -> Path:
+    """Save a matplotlib figure atomically (format from the suffix) and, unless told not to, close it."""
     import io
 
     import matplotlib.pyplot as plt
@@ -55,5 +55,6 @@ def save_figure(figure, path: str | Path, **kwargs: Any) -> Path:
     path = Path(path)
     buffer = io.BytesIO()
     figure.savefig(buffer, format=path.suffix.lstrip("."), bbox_inches="tight", **kwargs)
-    plt.close(figure)
+    if close:
+        plt.close(figure)
     return write_atomic(path, buffer.getvalue())

@@ -94,7 +94,8 @@ def main() -> None:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title("Abe Fig. 6.24: rear roll steer in steady-state cornering, l = 2.6 m", fontsize=11)
-    path = save_figure(fig, folder / "fig_6_24.png", dpi=130)
+    path = save_figure(fig, folder / "fig_6_24.png", close=False, dpi=130)
+    save_figure(fig, folder / "fig_6_24.svg")
     print(f"rear roll-steer rate used: {rate:.3f} rad/rad (1.3 x the neutral-steer rate of the l_f = 1.5 m car)")
     print(f"wrote {path}")
 

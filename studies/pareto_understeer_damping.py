@@ -69,7 +69,9 @@ def main() -> None:
         )
     )
     print(f"{len(front.results)} points, {front.iterations} IPOPT iterations in all (warm-started)")
-    save_figure(pareto_figure(front), folder / "pareto.png", dpi=130)
+    fig = pareto_figure(front)
+    save_figure(fig, folder / "pareto.png", close=False, dpi=130)
+    save_figure(fig, folder / "pareto.svg")
     write_json(
         folder / "pareto.json",
         {

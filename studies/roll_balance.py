@@ -62,7 +62,8 @@ def main() -> None:
     ax.set_title("Roll balance: the split acts through load transfer and tyre load sensitivity", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    save_figure(fig, folder / "roll_balance.png", dpi=130)
+    save_figure(fig, folder / "roll_balance.png", close=False, dpi=130)
+    save_figure(fig, folder / "roll_balance.svg")
     write_json(folder / "roll_balance.json", {"split": splits.tolist(), "understeer_gradient_deg_per_g": data})
     for key, values in data.items():
         print(

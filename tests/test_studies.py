@@ -20,8 +20,8 @@ def _run(script: str, *args: str) -> str:
     return proc.stdout
 
 
-def test_abe_problems_prints_the_textbook_answers():
-    out = _run("abe_problems.py")
+def test_abe_problems_prints_the_textbook_answers(tmp_path):
+    out = _run("abe_problems.py", "--out", str(tmp_path))
     assert re.search(r"6\.1 .* 2\.20 deg .*4\.41 deg/g", out)
     assert re.search(r"6\.2 .* front 1666 N, rear 897 N", out)
     assert "reduced by 10.0 %" in out
@@ -44,6 +44,7 @@ def test_abe_problems_prints_the_textbook_answers():
 def test_study_scripts_write_their_figures(tmp_path, script, figure):
     out = _run(script, "--out", str(tmp_path))
     assert (tmp_path / figure).stat().st_size > 20_000
+    assert (tmp_path / figure).with_suffix(".svg").read_text().lstrip().startswith("<?xml")
     assert "wrote" in out
 
 
