@@ -101,7 +101,7 @@ def response_report(modes, metrics: Mapping[str, float]) -> str:
         )
     lines.append(
         f"largest real eigenvalue {modes.max_real_eigenvalue:.4g} 1/s (stable); "
-        f"yaw-mode participation {modes.yaw_mode_participation:.3f} (1 pure yaw, 0.5 fully mixed)"
+        f"yaw-mode participation {modes.yaw_mode_participation:.3f} (about 1: nearly pure yaw; 0.5: fully mixed)"
     )
     names = [
         n

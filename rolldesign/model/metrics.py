@@ -351,7 +351,7 @@ _REGISTRY: tuple[Metric, ...] = (
         "yaw_mode_participation",
         "",
         "",
-        "side-slip + yaw-rate share of the yaw mode (1 pure, 0.5 mixed)",
+        "participation of side slip + yaw rate in the yaw mode (~1 pure, 0.5 mixed; may exceed 1)",
         lambda v, d, V, a: modes.yaw_mode_participation(v, d, V),
     ),
 )
