@@ -129,8 +129,26 @@ def _metric_and_point(metric: str, speed: object, lateral_acceleration: object, 
     return OperatingPoint(point_speed, a_y)
 
 
+class _ReadAtPoint:
+    """A metric read at an operating point: checks the metric and converts ``speed`` and
+    ``lateral_acceleration`` in place (the subclasses are frozen dataclasses with those fields)."""
+
+    metric: str | None
+    speed: float | None
+    lateral_acceleration: float | None
+
+    def _resolve_point(self, where: str) -> None:
+        point = _metric_and_point(self.metric, self.speed, self.lateral_acceleration, where)
+        object.__setattr__(self, "speed", point.speed)
+        object.__setattr__(self, "lateral_acceleration", point.lateral_acceleration)
+
+    @property
+    def point(self) -> OperatingPoint:
+        return OperatingPoint(self.speed, self.lateral_acceleration)
+
+
 @dataclass(frozen=True)
-class Target:
+class Target(_ReadAtPoint):
     """A least-squares target: weight * ((metric - value) / scale)^2 in the objective."""
 
     metric: str
@@ -141,19 +159,13 @@ class Target:
     where: str = field(default="target", compare=False, repr=False)
 
     def __post_init__(self) -> None:
-        point = _metric_and_point(self.metric, self.speed, self.lateral_acceleration, self.where)
-        object.__setattr__(self, "speed", point.speed)
-        object.__setattr__(self, "lateral_acceleration", point.lateral_acceleration)
+        self._resolve_point(self.where)
         object.__setattr__(self, "value", to_si(self.value, metric_info(self.metric).unit or "", f"{self.where}.value"))
         object.__setattr__(self, "weight", _finite_positive_weight(self.weight, f"{self.where}.weight"))
 
-    @property
-    def point(self) -> OperatingPoint:
-        return OperatingPoint(self.speed, self.lateral_acceleration)
-
 
 @dataclass(frozen=True)
-class Constraint:
+class Constraint(_ReadAtPoint):
     """min <= metric <= max at an operating point (either bound may be None)."""
 
     metric: str
@@ -164,9 +176,7 @@ class Constraint:
     where: str = field(default="constraint", compare=False, repr=False)
 
     def __post_init__(self) -> None:
-        point = _metric_and_point(self.metric, self.speed, self.lateral_acceleration, self.where)
-        object.__setattr__(self, "speed", point.speed)
-        object.__setattr__(self, "lateral_acceleration", point.lateral_acceleration)
+        self._resolve_point(self.where)
         unit = metric_info(self.metric).unit or ""
         for bound in ("min", "max"):
             value = getattr(self, bound)
@@ -177,13 +187,9 @@ class Constraint:
         if self.min is not None and self.max is not None and self.min > self.max:
             raise InputError(f"{self.where} ({self.metric}): min = {self.min:g} > max = {self.max:g}")
 
-    @property
-    def point(self) -> OperatingPoint:
-        return OperatingPoint(self.speed, self.lateral_acceleration)
-
 
 @dataclass(frozen=True)
-class Objective:
+class Objective(_ReadAtPoint):
     """Terms beyond the targets: change penalty, and optionally minimise or maximise one metric.
 
     ``change_weight`` multiplies sum(((x - x_baseline) / (upper - lower))^2) over the variables.
@@ -205,13 +211,7 @@ class Objective:
         if self.sense not in ("minimize", "maximize"):
             raise InputError(f"objective.sense = {self.sense!r}: expected 'minimize' or 'maximize'")
         if self.metric is not None:
-            point = _metric_and_point(self.metric, self.speed, self.lateral_acceleration, f"objective.{self.sense}")
-            object.__setattr__(self, "speed", point.speed)
-            object.__setattr__(self, "lateral_acceleration", point.lateral_acceleration)
-
-    @property
-    def point(self) -> OperatingPoint:
-        return OperatingPoint(self.speed, self.lateral_acceleration)
+            self._resolve_point(f"objective.{self.sense}")
 
 
 @dataclass(frozen=True)
