@@ -109,39 +109,24 @@ def axle_state(v, d, t, axle: str, a_y) -> AxleState:
 
     ``t`` has attributes ``front`` and ``rear``, each carrying the `rolldesign.params.Tyre` fields.
     """
-    if axle == "front":
-        return AxleState(
-            t.front,
-            v.cornering_stiffness_front,
-            v.camber_stiffness_front,
-            *_loads(
-                geometry.static_wheel_load_front(v),
-                cornering.inner_wheel_load_front,
-                cornering.outer_wheel_load_front,
-                v,
-                d,
-                a_y,
-            ),
-            cornering.camber_angle_front(v, d, a_y),
-            2 * cornering.tyre_lateral_force_front(v, a_y),
-        )
-    if axle == "rear":
-        return AxleState(
-            t.rear,
-            v.cornering_stiffness_rear,
-            v.camber_stiffness_rear,
-            *_loads(
-                geometry.static_wheel_load_rear(v),
-                cornering.inner_wheel_load_rear,
-                cornering.outer_wheel_load_rear,
-                v,
-                d,
-                a_y,
-            ),
-            cornering.camber_angle_rear(v, d, a_y),
-            2 * cornering.tyre_lateral_force_rear(v, a_y),
-        )
-    raise ValueError(f"axle = {axle!r}: expected 'front' or 'rear'")
+    if axle not in ("front", "rear"):
+        raise ValueError(f"axle = {axle!r}: expected 'front' or 'rear'")
+    per_axle = lambda module, name: getattr(module, f"{name}_{axle}")  # noqa: E731 (the _front/_rear pairs)
+    return AxleState(
+        getattr(t, axle),
+        per_axle(v, "cornering_stiffness"),
+        per_axle(v, "camber_stiffness"),
+        *_loads(
+            per_axle(geometry, "static_wheel_load")(v),
+            per_axle(cornering, "inner_wheel_load"),
+            per_axle(cornering, "outer_wheel_load"),
+            v,
+            d,
+            a_y,
+        ),
+        per_axle(cornering, "camber_angle")(v, d, a_y),
+        2 * per_axle(cornering, "tyre_lateral_force")(v, a_y),
+    )
 
 
 def _newton(residual: ca.SX, unknown: ca.SX, start, iterations: int) -> ca.SX:
