@@ -219,3 +219,8 @@ class Design(_Validated):
     def roll_stiffness_split(self) -> float:
         """lambda = K_phi_f / K_phi, the front share of the roll stiffness [-]."""
         return self.roll_stiffness_front / self.roll_stiffness_total
+
+
+def car_field_info(name: str) -> dict[str, Any]:
+    """Unit, display unit, description of a `Vehicle` or `Design` field, by its name."""
+    return (Vehicle if name in Vehicle.field_names() else Design).field_info(name)

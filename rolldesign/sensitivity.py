@@ -17,7 +17,7 @@ from .errors import InputError
 from .files import suggest
 from .model.metrics import check_roll_stability, compiled_model, model_for, operating_point, tyre_values
 from .model.symbols import design_values, vehicle_values
-from .params import Design, Vehicle
+from .params import Design, Vehicle, car_field_info
 from .report import display_factor, format_number, format_table
 
 PARAMETERS = tuple(f"vehicle.{n}" for n in Vehicle.field_names()) + tuple(f"design.{n}" for n in Design.field_names())
@@ -33,11 +33,6 @@ def _jacobian_function(kind: str) -> ca.Function:
     return ca.Function(
         "rolldesign_sensitivity", [v, d, speed, a_y, tyre], [metrics, ca.jacobian(metrics, ca.vertcat(v, d))]
     )
-
-
-def _parameter_info(name: str) -> dict:
-    section, field = name.split(".", 1)
-    return (Vehicle if section == "vehicle" else Design).field_info(field)
 
 
 @dataclass(frozen=True)
@@ -75,7 +70,7 @@ class Sensitivity:
         info = metric_info(metric)
         rows = []
         for name, derivative, elasticity in self.ranked(metric, top):
-            p = _parameter_info(name)
+            p = car_field_info(name.split(".", 1)[1])
             shown = derivative * display_factor(info.unit, info.display) / display_factor(p["unit"], p["display"])
             rows.append(
                 (name, format_number(elasticity), format_number(shown), f"{info.display or '-'} per {p['display']}")

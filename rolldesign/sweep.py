@@ -17,7 +17,7 @@ from .errors import InputError
 from .files import suggest
 from .model.metrics import CompiledModel, compiled_model, metric_info, model_for, operating_point, tyre_values
 from .model.symbols import design_values, vehicle_values
-from .params import Design, Vehicle
+from .params import Design, Vehicle, car_field_info
 from .units import to_si
 from .vectorize import NumpyFunction
 
@@ -93,7 +93,9 @@ def sweep(
             raise InputError(
                 f"grid: {name!r} is not a Vehicle or Design field{suggest(name, (*vehicle_fields, *design_fields))}"
             )
-        array = np.atleast_1d(np.asarray([to_si(x, _unit(name), f"grid.{name}") for x in np.ravel(values)]))
+        array = np.atleast_1d(
+            np.asarray([to_si(x, car_field_info(name)["unit"], f"grid.{name}") for x in np.ravel(values)])
+        )
         axes[name] = array
     shape = tuple(len(v) for v in axes.values())
     total = int(np.prod(shape)) if shape else 1
@@ -120,11 +122,6 @@ def sweep(
     stable = stiffness > 0
     out[:, ~stable] = np.nan
     return Sweep(axes, {n: out[i].reshape(shape) for i, n in enumerate(names)}, stable.reshape(shape), speed, a_y)
-
-
-def _unit(name: str) -> str:
-    cls = Vehicle if name in Vehicle.field_names() else Design
-    return cls.field_info(name)["unit"]
 
 
 def _columns(base: np.ndarray, fields: tuple[str, ...], flat: Mapping[str, np.ndarray], start: int, stop: int):
@@ -171,6 +168,5 @@ def carpet_figure(result: Sweep, metrics: Sequence[str]):
 def _display_axis(name: str, values: np.ndarray) -> tuple[np.ndarray, str]:
     from .report import display_value
 
-    cls = Vehicle if name in Vehicle.field_names() else Design
-    info = cls.field_info(name)
+    info = car_field_info(name)
     return display_value(values, info["unit"], info["display"]), info["display"]

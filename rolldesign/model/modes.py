@@ -288,7 +288,8 @@ def mode_residual(v, d, speed) -> Expr:
 
 
 def yaw_mode_participation(v, d, speed) -> Expr:
-    """Participation of side slip and yaw rate in the yaw mode [-] (1 pure yaw, 0.5 fully mixed)."""
+    """Participation of side slip and yaw rate in the yaw mode [-] (~1 pure yaw, 0.5 fully mixed; the
+    participation factors of a non-normal system are not bounded by 1)."""
     return mode_factors(v, d, speed).yaw_participation
 
 

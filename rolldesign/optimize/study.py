@@ -15,7 +15,7 @@ from typing import Any
 from ..errors import InputError
 from ..files import car_of, check_keys, read_toml, suggest
 from ..model.metrics import METRICS, TYRE_METRICS, metric_info, registry, tyre_kind
-from ..params import Design, Vehicle
+from ..params import Design, Vehicle, car_field_info
 from ..units import to_si
 
 #: Every metric name of every tyre model kind (a study checks its car's kind in `Study`).
@@ -33,7 +33,7 @@ def variable_units(name: str) -> tuple[str, str, str]:
     """(SI unit, display unit, description) of a design variable."""
     if name in DERIVED_VARIABLES:
         return DERIVED_VARIABLES[name]
-    info = (Vehicle if name in VEHICLE_VARIABLES else Design).field_info(name)
+    info = car_field_info(name)
     return info["unit"], info["display"], info["description"]
 
 
