@@ -535,6 +535,12 @@ class CompiledModel:
         return _subset(self.kind, tuple(names))
 
 
+#: Function options of the compiled metrics: common-subexpression elimination. Each metric's equation
+#: rebuilds the quantities it reads (K_phi, h_s, A', ...), so the raw graph repeats them; merged, the
+#: steady-state metrics need 7x fewer instructions (faster `evaluate`, sweeps and IPOPT callbacks).
+CSE = {"cse": True}
+
+
 @cache
 def _subset(kind: str, names: tuple[str, ...]) -> ca.Function:
     model = compiled_model(kind)
@@ -547,6 +553,7 @@ def _subset(kind: str, names: tuple[str, ...]) -> ca.Function:
         [ca.vertcat(*(out[model.index(n)] for n in names))],
         [f.name_in(i) for i in range(f.n_in())],
         ["metrics"],
+        CSE,
     )
 
 
@@ -582,6 +589,7 @@ def compiled_model(kind: str = "linear") -> CompiledModel:
             [ca.vertcat(*exprs.values())],
             ["vehicle", "design", "speed", "lateral_acceleration", "tyre"],
             ["metrics"],
+            CSE,
         ),
     )
 
@@ -596,6 +604,9 @@ def _diagnostics_function() -> ca.Function:
         "rolldesign_tyre_diagnostics",
         [s.vehicle_vector, s.design_vector, s.lateral_acceleration, tyre],
         [steady.diagnostics()],
+        ["vehicle", "design", "lateral_acceleration", "tyre"],
+        ["residuals"],
+        CSE,
     )
 
 
