@@ -14,14 +14,15 @@ from .errors import (
     TransientError,
 )
 from .files import load
-from .model import METRICS, TYRE_METRICS, StateSpace, evaluate, state_space
-from .optimize import Constraint, Objective, Result, Study, Target, Variable, load_study, optimize
+from .model import FLAGS, METRICS, TYRE_METRICS, StateSpace, evaluate, state_space
+from .optimize import Constraint, Objective, Result, Study, Target, Variable, load_study, optimize, optimize_many
 from .params import Design, Tyre, TyreModel, Vehicle
 from .transient import frequency_response, modes, step_response, transient_metrics
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "FLAGS",
     "METRICS",
     "TYRE_METRICS",
     "Constraint",
@@ -49,6 +50,7 @@ __all__ = [
     "load_study",
     "modes",
     "optimize",
+    "optimize_many",
     "state_space",
     "step_response",
     "transient_metrics",

@@ -13,10 +13,13 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from .errors import InputError
 from .units import to_si
 
-_Check = tuple[Callable[[float], bool], str]
+#: An admissible-range check: a predicate (elementwise on numpy arrays too) and what it expects.
+_Check = tuple[Callable[[Any], Any], str]
 
 POSITIVE: _Check = (lambda x: x > 0, "expected a value > 0")
 NON_NEGATIVE: _Check = (lambda x: x >= 0, "expected a value >= 0")
@@ -32,20 +35,78 @@ def _quantity_fields(cls: type) -> tuple[dataclasses.Field, ...]:
     return tuple(f for f in dataclasses.fields(cls) if "unit" in f.metadata)
 
 
-def checked_value(cls: type, name: str, value: object, where: str) -> float:
-    """``value`` of field ``name`` of ``cls`` as an SI float, checked; errors name ``where``.
+def checked(value: object, unit: str, check: _Check, where: str, show_unit: bool = False) -> float | np.ndarray:
+    """``value`` in SI ``unit``, checked against ``check``; errors name ``where``.
+
+    A number or unit string gives a float. A numpy array (of SI numbers) gives a read-only float
+    array, checked element by element, for bulk evaluation; a 0-d array gives a float.
 
     Raises
     ------
     InputError
-        ``"<where> = <value>: <what was expected>"`` for wrong units or impossible values.
+        ``"<where> = <value>: <what was expected>"`` for wrong units or impossible values; for an
+        array the message names the first offending element, ``"<where>[i, j] = ..."``.
     """
-    metadata = next(f for f in _quantity_fields(cls) if f.name == name).metadata
-    number = to_si(value, metadata["unit"], where)
-    ok, expected = metadata["check"]
+    suffix = f" {unit}" if show_unit else ""
+    if isinstance(value, (np.ndarray, np.generic)) and not isinstance(value, (np.str_, np.bytes_)):
+        return _checked_array(value, unit, check, where, suffix)
+    number = to_si(value, unit, where)
+    ok, expected = check
     if not ok(number):
-        raise InputError(f"{where} = {number:g}: {expected}")
+        raise InputError(f"{where} = {number:g}{suffix}: {expected}")
     return number
+
+
+def _checked_array(
+    value: np.ndarray | np.generic, unit: str, check: _Check, where: str, suffix: str
+) -> float | np.ndarray:
+    array = np.asarray(value)
+    if array.dtype.kind not in "iuf" or array.dtype == np.bool_:
+        raise InputError(f"{where} = array of {array.dtype}: expected numbers (SI, {unit})")
+    if array.size == 0:
+        raise InputError(f"{where} = empty array: expected at least one value (SI, {unit})")
+    array = np.array(array, dtype=float)  # a copy: the caller's array may change later
+    finite = np.isfinite(array)
+    if not finite.all():
+        raise InputError(f"{_element(where, array, ~finite)}: expected a finite number")
+    ok, expected = check
+    good = np.broadcast_to(np.asarray(ok(array), dtype=bool), array.shape)
+    if not good.all():
+        raise InputError(f"{_element(where, array, ~good)}{suffix}: {expected}")
+    if array.ndim == 0:
+        return float(array)
+    array.flags.writeable = False
+    return array
+
+
+def _element(where: str, array: np.ndarray, bad: np.ndarray) -> str:
+    """``"<where>[i, j] = <value>"`` of the first element where ``bad`` holds."""
+    index = np.unravel_index(int(np.argmax(bad)), array.shape)
+    label = f"{where}[{', '.join(map(str, index))}]" if array.ndim else where
+    return f"{label} = {array[index]:g}"
+
+
+def checked_value(cls: type, name: str, value: object, where: str) -> float | np.ndarray:
+    """``value`` of field ``name`` of ``cls`` in SI, checked (`checked`); errors name ``where``."""
+    metadata = next(f for f in _quantity_fields(cls) if f.name == name).metadata
+    return checked(value, metadata["unit"], metadata["check"], where)
+
+
+def batch_shape(*values: object, names: tuple[str, ...] | None = None) -> tuple[int, ...]:
+    """The numpy broadcast shape of some values (``()`` when all are scalars).
+
+    Raises
+    ------
+    InputError
+        When the arrays do not broadcast together (``names`` label them in the message).
+    """
+    shapes = [np.shape(value) for value in values]
+    try:
+        return np.broadcast_shapes(*shapes)
+    except ValueError:
+        labels = names or tuple(f"value {i}" for i in range(len(values)))
+        listed = ", ".join(f"{label} {shape}" for label, shape in zip(labels, shapes) if shape)
+        raise InputError(f"array shapes do not broadcast together: {listed}") from None
 
 
 @dataclass(frozen=True)
@@ -57,10 +118,21 @@ class _Validated:
         for f in _quantity_fields(type(self)):
             value = checked_value(type(self), f.name, getattr(self, f.name), f"{section}.{f.name}")
             object.__setattr__(self, f.name, value)
+        names = self.field_names()
+        batch_shape(*(getattr(self, name) for name in names), names=tuple(f"{section}.{n}" for n in names))
         self._check_consistency()
 
     def _check_consistency(self) -> None:
         pass
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """Broadcast shape of the fields given as numpy arrays (``()``: one car, plain floats).
+
+        Array fields describe many cars at once, for bulk `rolldesign.evaluate`; the optimiser and
+        the per-car tools need plain floats.
+        """
+        return batch_shape(*(getattr(self, name) for name in self.field_names()))
 
     def replace(self, **changes: Any):
         """A copy with some fields changed (validated again)."""
@@ -100,14 +172,14 @@ class Tyre(_Validated):
         "dimensionless",
         "",
         "fall of mu per static load of extra load: mu = mu_0 (1 - k (F_z/F_z,static - 1))",
-        (lambda x: 0 <= x < 1, "expected 0 <= value < 1"),
+        (lambda x: (0 <= x) & (x < 1), "expected 0 <= value < 1"),
         default=0.0,
     )
     shape_factor: float = _quantity(
         "dimensionless",
         "",
         "Magic-Formula shape factor C of the lateral-force curve",
-        (lambda x: 1 < x < 2, "expected 1 < value < 2"),
+        (lambda x: (1 < x) & (x < 2), "expected 1 < value < 2"),
         default=1.3,
     )
 
@@ -167,10 +239,12 @@ class Vehicle(_Validated):
     def _check_consistency(self) -> None:
         if self.tyre is not None and not isinstance(self.tyre, TyreModel):
             raise InputError(f"vehicle.tyre = {self.tyre!r}: expected a TyreModel or None")
-        if self.sprung_mass > self.mass:
-            raise InputError(
-                f"vehicle.sprung_mass = {self.sprung_mass:g}: expected at most vehicle.mass = {self.mass:g}"
-            )
+        over = np.asarray(self.sprung_mass > self.mass)
+        if over.any():
+            index = np.unravel_index(int(np.argmax(over)), over.shape)
+            sprung, mass = (np.broadcast_to(x, over.shape)[index] for x in (self.sprung_mass, self.mass))
+            at = f"[{', '.join(map(str, index))}]" if over.ndim else ""
+            raise InputError(f"vehicle.sprung_mass{at} = {sprung:g}: expected at most vehicle.mass{at} = {mass:g}")
 
     @property
     def wheelbase(self) -> float:
@@ -204,9 +278,13 @@ class Design(_Validated):
     )
 
     def _check_consistency(self) -> None:
-        if self.roll_stiffness_total <= 0:
+        zero = np.asarray(self.roll_stiffness_total <= 0)
+        if zero.any():
+            index = np.unravel_index(int(np.argmax(zero)), zero.shape)
+            at = f"[{', '.join(map(str, index))}]" if zero.ndim else ""
+            total = np.broadcast_to(self.roll_stiffness_total, zero.shape)[index]
             raise InputError(
-                f"design.roll_stiffness_front + roll_stiffness_rear = {self.roll_stiffness_total:g}: "
+                f"design.roll_stiffness_front + roll_stiffness_rear{at} = {total:g}: "
                 "expected a total roll stiffness > 0"
             )
 

@@ -1,33 +1,24 @@
 """Vectorised sweeps of designs over grids, and carpet plots.
 
-Every point is evaluated from the model's compiled SX graph replayed with numpy (`NumpyFunction`),
-in chunks that stay in cache: about 0.4 us per design for all metrics (`benchmarks/sweep_speed.py`).
+A sweep is one bulk `evaluate` on an open mesh of the swept fields: the model's compiled SX graph
+replayed with numpy (`rolldesign.vectorize`), about 10^7 designs/s for the steady-state metrics
+(`benchmarks/run.py`).
 """
 
 from __future__ import annotations
 
+import math
 import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from functools import cache
 
 import numpy as np
 
 from .errors import InputError
 from .files import suggest
-from .model.metrics import CompiledModel, compiled_model, metric_info, model_for, operating_point, tyre_values
-from .model.symbols import design_values, vehicle_values
+from .model.metrics import FLAGS, evaluate, metric_info, operating_point
 from .params import Design, Vehicle, car_field_info
 from .units import to_si
-from .vectorize import NumpyFunction
-
-CHUNK = 10_000
-
-
-@cache
-def _numpy_model(kind: str, names: tuple[str, ...]) -> NumpyFunction:
-    """Numpy replay of the model pruned to ``names`` (cheap metrics do not pay for expensive ones)."""
-    return NumpyFunction(compiled_model(kind).subset(names))
 
 
 @dataclass(frozen=True)
@@ -36,7 +27,8 @@ class Sweep:
 
     ``axes`` maps each swept parameter to its 1-D values (SI); ``metrics`` maps each metric name to an
     array of shape ``tuple(len(values) for values in axes.values())`` (SI). Points where the design is
-    statically unstable in roll (K_phi' <= 0) are NaN in every metric and False in ``roll_stable``.
+    statically unstable in roll (K_phi' <= 0) are NaN in every metric and False in ``roll_stable``;
+    the other flags of `evaluate` blank what they cover, as there.
     """
 
     axes: dict[str, np.ndarray]
@@ -81,11 +73,6 @@ def sweep(
         only for grids of more than a million points.
     """
     speed, a_y = operating_point(speed, lateral_acceleration)
-    model: CompiledModel = model_for(vehicle)
-    names = list(model.names) if metrics is None else list(metrics)
-    for name in names:
-        if name not in model.names:
-            raise InputError(f"metrics: unknown metric {name!r}{suggest(name, model.names)}")
     vehicle_fields, design_fields = Vehicle.field_names(), Design.field_names()
     axes: dict[str, np.ndarray] = {}
     for name, values in grid.items():
@@ -93,46 +80,23 @@ def sweep(
             raise InputError(
                 f"grid: {name!r} is not a Vehicle or Design field{suggest(name, (*vehicle_fields, *design_fields))}"
             )
-        array = np.atleast_1d(
+        axes[name] = np.atleast_1d(
             np.asarray([to_si(x, car_field_info(name)["unit"], f"grid.{name}") for x in np.ravel(values)])
         )
-        axes[name] = array
     shape = tuple(len(v) for v in axes.values())
-    total = int(np.prod(shape)) if shape else 1
-    mesh = np.meshgrid(*axes.values(), indexing="ij") if axes else []
-    flat = {name: m.ravel() for name, m in zip(axes, mesh)}
-    base_v, base_d = np.array(vehicle_values(vehicle)), np.array(design_values(design))
-    replay = _numpy_model(model.kind, (*names, "effective_roll_stiffness"))
-    rows = list(range(len(names)))
-    stability_row = len(names)
-    out = np.empty((len(names), total))
-    stiffness = np.empty(total)
-    tyre = np.asarray(tyre_values(vehicle), dtype=float)
+    total = math.prod(shape)
+    # an open mesh: axis k varies along dimension k and broadcasts along the others
+    mesh = {
+        name: values.reshape([-1 if k == i else 1 for k in range(len(axes))])
+        for i, (name, values) in enumerate(axes.items())
+    }
+    swept_vehicle = vehicle.replace(**{n: m for n, m in mesh.items() if n in vehicle_fields})
+    swept_design = design.replace(**{n: m for n, m in mesh.items() if n in design_fields})
     report = _progress_bar if progress is True or (progress is None and total > 1_000_000) else progress or None
-    for start in range(0, total, CHUNK):
-        stop = min(total, start + CHUNK)
-        v = _columns(base_v, vehicle_fields, flat, start, stop)
-        d = _columns(base_d, design_fields, flat, start, stop)
-        values = replay(v, d, speed, a_y, tyre)[0]
-        values = values if values.ndim == 2 else values[:, None]
-        out[:, start:stop] = values[rows]
-        stiffness[start:stop] = values[stability_row]
-        if report:
-            report(stop, total)
-    stable = stiffness > 0
-    out[:, ~stable] = np.nan
-    return Sweep(axes, {n: out[i].reshape(shape) for i, n in enumerate(names)}, stable.reshape(shape), speed, a_y)
-
-
-def _columns(base: np.ndarray, fields: tuple[str, ...], flat: Mapping[str, np.ndarray], start: int, stop: int):
-    """Input block: the base values, with swept rows replaced by their slice of the grid."""
-    swept = [name for name in fields if name in flat]
-    if not swept:
-        return base
-    block = np.repeat(base[:, None], stop - start, axis=1)
-    for name in swept:
-        block[fields.index(name)] = flat[name][start:stop]
-    return block
+    result = evaluate(swept_vehicle, swept_design, speed, a_y, metrics=metrics, progress=report)
+    names = [n for n in result if n not in FLAGS]
+    stable = np.broadcast_to(result["roll_stable"], shape) > 0
+    return Sweep(axes, {n: np.broadcast_to(result[n], shape) for n in names}, stable, speed, a_y)
 
 
 def carpet_figure(result: Sweep, metrics: Sequence[str]):

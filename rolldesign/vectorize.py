@@ -7,7 +7,8 @@ replayed once with numpy arrays in its work registers, so N designs cost one pas
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import math
+from collections.abc import Callable, Sequence
 
 import casadi as ca
 import numpy as np
@@ -64,11 +65,19 @@ _UNARY = {
 }
 
 
+#: Points per pass of the replay: small enough that the work registers stay in cache.
+CHUNK = 8192
+
+ArrayLike = float | Sequence[float] | np.ndarray
+
+
 class NumpyFunction:
     """A numpy replay of an SX `casadi.Function` (dense inputs and outputs).
 
     Call it with one array-like per input, each of shape ``(n_in,)`` or ``(n_in, *batch)`` (scalars and
-    ``(n_in, 1)`` broadcast); it returns one array per output of shape ``(n_out, *batch)``.
+    ``(n_in, 1)`` broadcast); it returns one array per output of shape ``(n_out, *batch)``. `rows`
+    takes each input as a list of rows that broadcast against each other like numpy arrays, so a
+    parameter that does not vary stays a scalar and costs nothing per point.
     """
 
     def __init__(self, function: ca.Function):
@@ -90,7 +99,7 @@ class NumpyFunction:
             )
         self._work_size = function.sz_w()
 
-    def __call__(self, *args: Sequence[float] | np.ndarray) -> list[np.ndarray]:
+    def __call__(self, *args: ArrayLike) -> list[np.ndarray]:
         f = self.function
         if len(args) != f.n_in():
             raise ValueError(f"{f.name()}: {len(args)} inputs given, expected {f.n_in()}")
@@ -100,20 +109,65 @@ class NumpyFunction:
             array = array.reshape(1) if array.ndim == 0 else array
             if array.shape[0] != f.nnz_in(i):
                 raise ValueError(f"{f.name()} input {f.name_in(i)}: {array.shape[0]} rows, expected {f.nnz_in(i)}")
-            inputs.append(array)
-        batch = np.broadcast_shapes(*(a.shape[1:] for a in inputs)) if inputs else ()
-        outputs = [np.zeros((f.nnz_out(i), *batch)) for i in range(f.n_out())]
+            inputs.append(list(array))
+        return self.rows(*inputs)
+
+    def rows(
+        self,
+        *inputs: Sequence[ArrayLike],
+        chunk: int = CHUNK,
+        progress: Callable[[int, int], None] | None = None,
+    ) -> list[np.ndarray]:
+        """Evaluate with each input given row by row; rows broadcast against each other.
+
+        Returns one array per output, of shape ``(n_out, *broadcast shape)``. Large batches are
+        evaluated ``chunk`` points at a time; ``progress(done, total)`` is called after each.
+        """
+        f = self.function
+        for i, rows in enumerate(inputs):
+            if len(rows) != f.nnz_in(i):
+                raise ValueError(f"{f.name()} input {f.name_in(i)}: {len(rows)} rows, expected {f.nnz_in(i)}")
+        arrays = [[np.asarray(row, dtype=float) for row in rows] for rows in inputs]
+        shape = np.broadcast_shapes(*(row.shape for rows in arrays for row in rows))
+        total = math.prod(shape)
+        outputs = [np.empty((f.nnz_out(i), total)) for i in range(f.n_out())]
+        if total <= chunk:
+            self._replay(arrays, outputs, slice(None), shape)
+            if progress is not None:
+                progress(total, total)
+        else:
+            flat = [[_flat(row, shape) for row in rows] for rows in arrays]
+            for start in range(0, total, chunk):
+                part = slice(start, min(start + chunk, total))
+                self._replay([[row if row.size == 1 else row[part] for row in rows] for rows in flat], outputs, part)
+                if progress is not None:
+                    progress(part.stop, total)
+        return [out.reshape(out.shape[0], *shape) for out in outputs]
+
+    def _replay(self, inputs: list[list[np.ndarray]], outputs: list[np.ndarray], part: slice, shape=None) -> None:
+        """One pass of the instruction list; writes columns ``part`` of the (flattened) outputs."""
         w: list = [0.0] * self._work_size
         with np.errstate(all="ignore"):
             for op, i, o, constant in self._program:
                 if op == ca.OP_INPUT:
                     w[o[0]] = inputs[i[0]][i[1]]
                 elif op == ca.OP_OUTPUT:
-                    outputs[o[0]][o[1]] = w[i[0]]
+                    value = w[i[0]]
+                    if shape is not None:
+                        value = np.broadcast_to(value, shape).reshape(-1)
+                    outputs[o[0]][o[1], part] = value
                 elif op == ca.OP_CONST:
                     w[o[0]] = constant
                 elif op in _BINARY:
                     w[o[0]] = _BINARY[op](w[i[0]], w[i[1]])
                 else:
                     w[o[0]] = _UNARY[op](w[i[0]])
-        return outputs
+
+
+def _flat(row: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    """``row`` broadcast to ``shape`` and flattened (a view when it already has that shape; size 1 stays)."""
+    if row.size == 1:
+        return row.reshape(1)
+    if row.shape == shape:
+        return row.reshape(-1)
+    return np.broadcast_to(row, shape).reshape(-1)

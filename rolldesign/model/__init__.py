@@ -1,6 +1,7 @@
 """The symbolic roll-handling model: equations (geometry, handling, cornering, three_dof) and metrics."""
 
 from .metrics import (
+    FLAGS,
     METRICS,
     TYRE_METRICS,
     CompiledModel,
@@ -15,6 +16,7 @@ from .metrics import (
 from .three_dof import StateSpace, state_space
 
 __all__ = [
+    "FLAGS",
     "METRICS",
     "TYRE_METRICS",
     "CompiledModel",

@@ -1,6 +1,6 @@
-"""The metric registry and its evaluation: every quantity users read, target or constrain.
+"""The metrics compiled and evaluated: every quantity users read, target or constrain.
 
-Each `Metric` names one equation of the model modules and its units. All metrics are compiled into
+Each `Metric` of `registry` names one equation of the model modules and its units. All metrics are compiled into
 one CasADi `Function` of (vehicle, design, speed, lateral acceleration, tyre); `evaluate` calls it, the
 optimiser calls it symbolically, so the numbers and the gradients come from the same graph.
 
@@ -13,477 +13,32 @@ state of `nonlinear`, plus the tyre-only metrics of `TYRE_METRICS` (limit, limit
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import cache
+from typing import Any
 
 import casadi as ca
 import numpy as np
 
 from ..errors import ConvergenceError, InputError, LimitExceededError, RollInstabilityError
-from ..params import Design, Vehicle
-from ..units import convert, to_si
-from . import cornering, frequency, geometry, handling, modes, nonlinear, step, three_dof
+from ..params import Design, Vehicle, batch_shape, checked
+from ..units import convert
+from ..vectorize import NumpyFunction
+from . import modes, nonlinear
+from .registry import (
+    CONDITIONAL,
+    KINDS,
+    METRICS,
+    MODE_METRICS,
+    RESPONSE_METRICS,
+    STEADY_STATE_METRICS,
+    TYRE_METRICS,
+    Metric,
+    metric_info,
+    registry,
+)
 from .symbols import design_values, symbols, tyre_symbols, vehicle_values
-
-
-@dataclass(frozen=True)
-class Metric:
-    """One evaluable quantity: its equation and its units (SI as computed, display for people)."""
-
-    name: str
-    unit: str
-    display: str
-    description: str
-    expression: Callable[..., object]  # (v, d, speed, lateral_acceleration) -> SX
-    #: True for a load-sensitive-tyre metric: ``expression(v, d, speed, a_y, steady)`` with
-    #: ``steady`` a `nonlinear.SteadyState`.
-    tyre: bool = False
-
-    @property
-    def needs_speed(self) -> bool:
-        """True when the value depends on the speed V."""
-        return _depends(self, symbols().speed)
-
-    @property
-    def needs_lateral_acceleration(self) -> bool:
-        """True when the value depends on the lateral acceleration a_y."""
-        return _depends(self, symbols().lateral_acceleration)
-
-
-def _m(name, unit, display, description, expression) -> Metric:
-    return Metric(name, unit, display, description, expression)
-
-
-def _t(name, unit, display, description, expression) -> Metric:
-    return Metric(name, unit, display, description, expression, tyre=True)
-
-
-PER_G = "N/(m/s**2)"
-GRADIENT = "rad/(m/s**2)"
-
-_REGISTRY: tuple[Metric, ...] = (
-    _m(
-        "roll_axis_height",
-        "m",
-        "mm",
-        "roll-axis height under the CG h_ra",
-        lambda v, d, V, a: geometry.roll_axis_height(v, d),
-    ),
-    _m("roll_arm", "m", "mm", "CG to roll axis h_s", lambda v, d, V, a: geometry.roll_arm(v, d)),
-    _m(
-        "roll_stiffness_total",
-        "N*m/rad",
-        "kN*m/rad",
-        "total roll stiffness K_phi",
-        lambda v, d, V, a: geometry.roll_stiffness_total(d),
-    ),
-    _m(
-        "roll_stiffness_split",
-        "",
-        "%",
-        "front share of roll stiffness",
-        lambda v, d, V, a: geometry.roll_stiffness_split(d),
-    ),
-    _m(
-        "effective_roll_stiffness",
-        "N*m/rad",
-        "kN*m/rad",
-        "K_phi - m_S g h_s (must be > 0)",
-        lambda v, d, V, a: geometry.effective_roll_stiffness(v, d),
-    ),
-    _m(
-        "roll_gradient",
-        GRADIENT,
-        "deg/g",
-        "roll angle per lateral acceleration",
-        lambda v, d, V, a: geometry.roll_gradient(v, d),
-    ),
-    _m(
-        "load_transfer_front",
-        PER_G,
-        "N/g",
-        "front load transfer per tyre, per a_y",
-        lambda v, d, V, a: geometry.load_transfer_front(v, d),
-    ),
-    _m(
-        "load_transfer_rear",
-        PER_G,
-        "N/g",
-        "rear load transfer per tyre, per a_y",
-        lambda v, d, V, a: geometry.load_transfer_rear(v, d),
-    ),
-    _m(
-        "load_transfer_distribution_front",
-        "",
-        "%",
-        "front share of lateral load transfer",
-        lambda v, d, V, a: geometry.load_transfer_distribution_front(v, d),
-    ),
-    _m(
-        "wheel_lift_lateral_acceleration_front",
-        "m/s**2",
-        "g",
-        "a_y at which the inner front tyre lifts",
-        lambda v, d, V, a: geometry.wheel_lift_lateral_acceleration_front(v, d),
-    ),
-    _m(
-        "wheel_lift_lateral_acceleration_rear",
-        "m/s**2",
-        "g",
-        "a_y at which the inner rear tyre lifts",
-        lambda v, d, V, a: geometry.wheel_lift_lateral_acceleration_rear(v, d),
-    ),
-    _m(
-        "stability_factor",
-        "s**2/m**2",
-        "s**2/m**2",
-        "stability factor A without roll",
-        lambda v, d, V, a: handling.stability_factor(v),
-    ),
-    _m(
-        "roll_stability_factor",
-        "s**2/m**2",
-        "s**2/m**2",
-        "roll contribution B",
-        lambda v, d, V, a: handling.roll_stability_factor(v, d),
-    ),
-    _m(
-        "equivalent_stability_factor",
-        "s**2/m**2",
-        "s**2/m**2",
-        "equivalent stability factor A' = A + B",
-        lambda v, d, V, a: handling.equivalent_stability_factor(v, d),
-    ),
-    _m(
-        "understeer_gradient",
-        GRADIENT,
-        "deg/g",
-        "understeer gradient A' l",
-        lambda v, d, V, a: handling.understeer_gradient(v, d),
-    ),
-    _m(
-        "characteristic_speed",
-        "m/s",
-        "km/h",
-        "characteristic speed sqrt(1/A') (understeer only)",
-        lambda v, d, V, a: handling.characteristic_speed(v, d),
-    ),
-    _m(
-        "critical_speed",
-        "m/s",
-        "km/h",
-        "critical speed sqrt(-1/A') (oversteer only)",
-        lambda v, d, V, a: handling.critical_speed(v, d),
-    ),
-    _m(
-        "yaw_rate_gain",
-        "1/s",
-        "1/s",
-        "steady yaw-rate gain r/delta",
-        lambda v, d, V, a: handling.yaw_rate_gain(v, d, V),
-    ),
-    _m(
-        "natural_frequency_squared",
-        "1/s**2",
-        "1/s**2",
-        "P'^2 of the equivalent 2-DOF model",
-        lambda v, d, V, a: handling.natural_frequency_squared(v, d, V),
-    ),
-    _m(
-        "natural_frequency",
-        "rad/s",
-        "Hz",
-        "yaw natural frequency omega_n'",
-        lambda v, d, V, a: handling.natural_frequency(v, d, V),
-    ),
-    _m("damping_ratio", "", "", "yaw damping ratio zeta'", lambda v, d, V, a: handling.damping_ratio(v, d, V)),
-    _m("roll_angle", "rad", "deg", "steady roll angle at a_y", lambda v, d, V, a: geometry.roll_angle(v, d, a)),
-    _m(
-        "steer_angle",
-        "rad",
-        "deg",
-        "road-wheel steer angle at a_y",
-        lambda v, d, V, a: cornering.steer_angle(v, d, V, a),
-    ),
-    _m(
-        "front_slip_angle",
-        "rad",
-        "deg",
-        "front tyre slip angle at a_y",
-        lambda v, d, V, a: cornering.front_slip_angle(v, d, a),
-    ),
-    _m(
-        "rear_slip_angle",
-        "rad",
-        "deg",
-        "rear tyre slip angle at a_y",
-        lambda v, d, V, a: cornering.rear_slip_angle(v, d, a),
-    ),
-    _m(
-        "side_slip_angle",
-        "rad",
-        "deg",
-        "body side slip at the roll axis at a_y",
-        lambda v, d, V, a: cornering.side_slip_angle(v, d, V, a),
-    ),
-    _m(
-        "inner_wheel_load_front",
-        "N",
-        "N",
-        "inner front tyre load at a_y",
-        lambda v, d, V, a: cornering.inner_wheel_load_front(v, d, a),
-    ),
-    _m(
-        "inner_wheel_load_rear",
-        "N",
-        "N",
-        "inner rear tyre load at a_y",
-        lambda v, d, V, a: cornering.inner_wheel_load_rear(v, d, a),
-    ),
-    _m(
-        "wheel_lift_margin_front",
-        "",
-        "%",
-        "inner front tyre load / static load at a_y (0: lift)",
-        lambda v, d, V, a: cornering.wheel_lift_margin_front(v, d, a),
-    ),
-    _m(
-        "wheel_lift_margin_rear",
-        "",
-        "%",
-        "inner rear tyre load / static load at a_y (0: lift)",
-        lambda v, d, V, a: cornering.wheel_lift_margin_rear(v, d, a),
-    ),
-    # transient response of the 3-DOF model (theory section 8; docs/transient.md)
-    _m(
-        "yaw_natural_frequency",
-        "rad/s",
-        "Hz",
-        "3-DOF yaw-mode natural frequency",
-        lambda v, d, V, a: modes.yaw_natural_frequency(v, d, V),
-    ),
-    _m(
-        "yaw_damping_ratio",
-        "",
-        "",
-        "3-DOF yaw-mode damping ratio",
-        lambda v, d, V, a: modes.yaw_damping_ratio(v, d, V),
-    ),
-    _m(
-        "roll_natural_frequency",
-        "rad/s",
-        "Hz",
-        "3-DOF roll-mode natural frequency",
-        lambda v, d, V, a: modes.roll_natural_frequency(v, d, V),
-    ),
-    _m(
-        "roll_damping_ratio",
-        "",
-        "",
-        "3-DOF roll-mode damping ratio",
-        lambda v, d, V, a: modes.roll_damping_ratio(v, d, V),
-    ),
-    _m(
-        "reduced_roll_inertia",
-        "kg*m**2",
-        "kg*m**2",
-        "I_phi - (m_S h_s)^2/m - I_xz^2/I (must be > 0 for the 3-DOF model)",
-        lambda v, d, V, a: three_dof.reduced_roll_inertia(v, d),
-    ),
-    _m(
-        "max_real_eigenvalue",
-        "1/s",
-        "1/s",
-        "largest real part of the 3-DOF eigenvalues (< 0: stable)",
-        lambda v, d, V, a: modes.max_real_eigenvalue(v, d, V),
-    ),
-    _m(
-        "yaw_rate_response_time",
-        "s",
-        "s",
-        "step steer: time to 90 % of steady yaw rate",
-        lambda v, d, V, a: step.step_metrics(v, d, V)["yaw_rate_response_time"],
-    ),
-    _m(
-        "yaw_rate_peak_time",
-        "s",
-        "s",
-        "step steer: time of the yaw-rate peak (inf: no overshoot)",
-        lambda v, d, V, a: step.step_metrics(v, d, V)["yaw_rate_peak_time"],
-    ),
-    _m(
-        "yaw_rate_overshoot",
-        "",
-        "%",
-        "step steer: yaw-rate peak / steady - 1 (0: none)",
-        lambda v, d, V, a: step.step_metrics(v, d, V)["yaw_rate_overshoot"],
-    ),
-    _m(
-        "roll_angle_overshoot",
-        "",
-        "%",
-        "step steer: roll-angle peak / steady - 1 (0: none)",
-        lambda v, d, V, a: step.step_metrics(v, d, V)["roll_angle_overshoot"],
-    ),
-    _m(
-        "yaw_rate_bandwidth",
-        "rad/s",
-        "Hz",
-        "-3 dB bandwidth of yaw rate per steer",
-        lambda v, d, V, a: frequency.yaw_rate_bandwidth(v, d, V),
-    ),
-    _m(
-        "yaw_rate_phase_lag_1hz",
-        "rad",
-        "deg",
-        "phase lag of yaw rate behind steer at 1 Hz",
-        lambda v, d, V, a: frequency.yaw_rate_phase_lag_1hz(v, d, V),
-    ),
-    _m(
-        "mode_residual",
-        "",
-        "",
-        "convergence check of the modal factorisation (~1e-16)",
-        lambda v, d, V, a: modes.mode_residual(v, d, V),
-    ),
-    _m(
-        "yaw_mode_participation",
-        "",
-        "",
-        "participation of side slip + yaw rate in the yaw mode (~1 pure, 0.5 mixed; may exceed 1)",
-        lambda v, d, V, a: modes.yaw_mode_participation(v, d, V),
-    ),
-)
-
-#: Every metric by name, in display order.
-METRICS: dict[str, Metric] = {metric.name: metric for metric in _REGISTRY}
-
-#: Metrics that are defined only on one side of a sign change; `evaluate` leaves them out there.
-CONDITIONAL = {"characteristic_speed", "critical_speed"}
-
-#: Metrics of the 3-DOF modes (undefined when the modal factorisation did not converge).
-MODE_METRICS = (
-    "yaw_natural_frequency",
-    "yaw_damping_ratio",
-    "roll_natural_frequency",
-    "roll_damping_ratio",
-    "max_real_eigenvalue",
-)
-#: Step and frequency metrics (undefined, in addition, for a car without a stable steady state).
-RESPONSE_METRICS = (
-    "yaw_rate_response_time",
-    "yaw_rate_peak_time",
-    "yaw_rate_overshoot",
-    "roll_angle_overshoot",
-    "yaw_rate_bandwidth",
-    "yaw_rate_phase_lag_1hz",
-)
-
-_TYRE_REGISTRY: tuple[Metric, ...] = (
-    # per-a_y quantities of the linear kind, now from the nonlinear steady state
-    _t(
-        "understeer_gradient",
-        GRADIENT,
-        "deg/g",
-        "local understeer gradient d(delta - l/R)/d a_y at a_y (A' l at a_y = 0)",
-        lambda v, d, V, a, s: ca.jacobian(s.understeer_angle, a),
-    ),
-    _t("steer_angle", "rad", "deg", "road-wheel steer angle at a_y", lambda v, d, V, a, s: s.steer_angle(V)),
-    _t("front_slip_angle", "rad", "deg", "front tyre slip angle at a_y", lambda v, d, V, a, s: s.front_slip_angle),
-    _t("rear_slip_angle", "rad", "deg", "rear tyre slip angle at a_y", lambda v, d, V, a, s: s.rear_slip_angle),
-    _t(
-        "side_slip_angle",
-        "rad",
-        "deg",
-        "body side slip at the roll axis at a_y",
-        lambda v, d, V, a, s: s.side_slip_angle(V),
-    ),
-    # load-sensitive tyre only
-    _t(
-        "understeer_angle",
-        "rad",
-        "deg",
-        "delta - l/R at a_y (the handling diagram's ordinate)",
-        lambda v, d, V, a, s: s.understeer_angle,
-    ),
-    _t(
-        "outer_wheel_load_front",
-        "N",
-        "N",
-        "outer front tyre load at a_y",
-        lambda v, d, V, a, s: cornering.outer_wheel_load_front(v, d, a),
-    ),
-    _t(
-        "outer_wheel_load_rear",
-        "N",
-        "N",
-        "outer rear tyre load at a_y",
-        lambda v, d, V, a, s: cornering.outer_wheel_load_rear(v, d, a),
-    ),
-    _t(
-        "equivalent_cornering_stiffness_front",
-        "N/rad",
-        "kN/rad",
-        "front K_eq(a_y) per tyre: mean K of the two loaded tyres",
-        lambda v, d, V, a, s: s.equivalent_cornering_stiffness("front"),
-    ),
-    _t(
-        "equivalent_cornering_stiffness_rear",
-        "N/rad",
-        "kN/rad",
-        "rear K_eq(a_y) per tyre: mean K of the two loaded tyres",
-        lambda v, d, V, a, s: s.equivalent_cornering_stiffness("rear"),
-    ),
-    _t(
-        "lateral_acceleration_limit_front",
-        "m/s**2",
-        "g",
-        "a_y at which the front axle saturates",
-        lambda v, d, V, a, s: s.front_limit[1],
-    ),
-    _t(
-        "lateral_acceleration_limit_rear",
-        "m/s**2",
-        "g",
-        "a_y at which the rear axle saturates",
-        lambda v, d, V, a, s: s.rear_limit[1],
-    ),
-    _t(
-        "lateral_acceleration_limit",
-        "m/s**2",
-        "g",
-        "highest steady a_y (min of the axle limits)",
-        lambda v, d, V, a, s: s.lateral_acceleration_limit,
-    ),
-    _t(
-        "limit_balance",
-        "",
-        "",
-        "(a*_r - a*_f)/(a*_r + a*_f): > 0 front saturates first (understeer)",
-        lambda v, d, V, a, s: s.limit_balance,
-    ),
-)
-
-#: Metrics of the load-sensitive tyre that replace (same name) or add to `METRICS`.
-TYRE_METRICS: dict[str, Metric] = {metric.name: metric for metric in _TYRE_REGISTRY}
-
-#: The tyre model kinds and their metric registries, in display order.
-KINDS = ("linear", "load_sensitive")
-
-
-def registry(kind: str = "linear") -> dict[str, Metric]:
-    """Name -> `Metric` of one tyre model kind (the load-sensitive kind: linear names first, then new ones)."""
-    if kind == "linear":
-        return dict(METRICS)
-    if kind == "load_sensitive":
-        return {name: TYRE_METRICS.get(name, metric) for name, metric in METRICS.items()} | TYRE_METRICS
-    raise InputError(f"tyre model kind {kind!r}: expected one of {', '.join(KINDS)}")
-
-
-def metric_info(name: str) -> Metric:
-    """The `Metric` (units, description) of any metric name of any kind."""
-    return TYRE_METRICS.get(name) or METRICS[name]
 
 
 def _tyre_inputs(kind: str) -> tuple[object, ca.SX]:
@@ -504,11 +59,6 @@ def expressions(kind: str = "linear") -> dict[str, ca.SX]:
         args = (s.vehicle, s.design, s.speed, s.lateral_acceleration)
         result[name] = ca.SX(metric.expression(*args, steady) if metric.tyre else metric.expression(*args))
     return result
-
-
-def _depends(metric: Metric, sym: ca.SX) -> bool:
-    kind = "load_sensitive" if metric.tyre else "linear"
-    return bool(ca.depends_on(expressions(kind)[metric.name], sym))
 
 
 @dataclass(frozen=True)
@@ -613,39 +163,25 @@ def _diagnostics_function() -> ca.Function:
 #: Largest scaled residual `evaluate` accepts from the unrolled Newton solves.
 CONVERGENCE_TOLERANCE = 1e-7
 
+#: The flags `evaluate` adds (1.0 yes / 0.0 no, arrays for arrays); where a flag is 0.0 the metrics it
+#: covers are NaN (a single car raises instead for ``roll_stable``, ``steady_state_exists`` and
+#: ``steady_state_converged``, which then cover every metric, or every per-a_y one).
+FLAGS = {
+    "roll_stable": "K_phi - m_S g h_s > 0; 0: every metric NaN (single car: RollInstabilityError)",
+    "understeering": "A' > 0: characteristic_speed defined (A' = 0, neutral steer: neither speed exists)",
+    "oversteering": "A' < 0: critical_speed defined",
+    "above_critical_speed": "1 + A' V^2 <= 0: the steady state is unstable; yaw_rate_gain (< 0) is its equilibrium",
+    "oscillatory_yaw_mode": "P'^2 > 0; 0: natural_frequency and damping_ratio NaN",
+    "roll_inertia_consistent": "3-DOF mass matrix positive definite; 0: mode, step and frequency metrics NaN",
+    "modes_converged": "modal factorisation converged; 0: mode, step and frequency metrics NaN",
+    "directionally_stable": "3-DOF max real eigenvalue < 0; 0: step and frequency metrics NaN",
+    "steady_state_exists": "tyres: |a_y| within the limit; 0: per-a_y metrics NaN (single car: LimitExceededError)",
+    "steady_state_converged": "tyres: the Newton solves converged; 0: per-a_y (or all tyre) metrics NaN",
+    "wheel_lift_front": "tyres: an inner front tyre has lifted (it makes no force)",
+    "wheel_lift_rear": "tyres: an inner rear tyre has lifted",
+}
 
-def check_steady_state(vehicle: Vehicle, design: Design, lateral_acceleration: float, result: dict) -> None:
-    """Raise unless the load-sensitive steady state at ``lateral_acceleration`` exists and was solved.
-
-    Raises
-    ------
-    ConvergenceError
-        When the limit solve did not converge to a force maximum (a car outside the model's range).
-    LimitExceededError
-        When |a_y| is above `lateral_acceleration_limit` (no steady state exists).
-    ConvergenceError
-        When the slip-angle solve did not converge (only within a hair of the limit).
-    """
-    args = (vehicle_values(vehicle), design_values(design), lateral_acceleration, tyre_values(vehicle))
-    residual = np.asarray(_diagnostics_function()(*args)).ravel()
-    slip, limit, curvature = residual[:2], residual[2:6], residual[6:]
-    if not (np.all(np.abs(limit) < CONVERGENCE_TOLERANCE) and np.all(curvature < 0)):
-        raise ConvergenceError(
-            f"the limit lateral acceleration could not be solved (scaled residuals {np.abs(limit).max():.2g}): "
-            "check the [tyre] table and the design"
-        )
-    limit_value = result["lateral_acceleration_limit"]
-    if abs(lateral_acceleration) > limit_value:
-        axle = "front" if result["limit_balance"] > 0 else "rear"
-        raise LimitExceededError(
-            f"lateral_acceleration = {convert(lateral_acceleration, 'm/s**2', 'g'):.4g} g: beyond the steady-state "
-            f"limit of {convert(limit_value, 'm/s**2', 'g'):.4g} g ({axle} axle saturates first), no steady state"
-        )
-    if not np.all(np.abs(slip) < CONVERGENCE_TOLERANCE):
-        raise ConvergenceError(
-            f"lateral_acceleration = {convert(lateral_acceleration, 'm/s**2', 'g'):.4g} g: the slip angles could not "
-            f"be solved this close to the limit of {convert(limit_value, 'm/s**2', 'g'):.4g} g"
-        )
+_TRANSIENT = {*MODE_METRICS, *RESPONSE_METRICS, "mode_residual", "yaw_mode_participation"}
 
 
 def model_for(vehicle: Vehicle) -> CompiledModel:
@@ -654,18 +190,21 @@ def model_for(vehicle: Vehicle) -> CompiledModel:
 
 
 def metric_values(vehicle: Vehicle, design: Design, speed: float, lateral_acceleration: float) -> dict[str, float]:
-    """Raw metric values (no checks, no flags): name -> SI float."""
+    """Raw metric values of one car (no checks, no flags): name -> SI float."""
     model = model_for(vehicle)
     args = (vehicle_values(vehicle), design_values(design), speed, lateral_acceleration, tyre_values(vehicle))
     return dict(zip(model.names, np.asarray(model.function(*args)).ravel().tolist()))
 
 
-def operating_point(speed: object, lateral_acceleration: object = 0.0) -> tuple[float, float]:
-    """Speed [m/s] (> 0) and lateral acceleration [m/s^2] from numbers or unit strings."""
-    speed = to_si(speed, "m/s", "speed")
-    if speed <= 0:
-        raise InputError(f"speed = {speed:g} m/s: expected a forward speed > 0")
-    return speed, to_si(lateral_acceleration, "m/s**2", "lateral_acceleration")
+_POSITIVE_SPEED = (lambda x: x > 0, "expected a forward speed > 0")
+
+
+def operating_point(speed: object, lateral_acceleration: object = 0.0) -> tuple[Any, Any]:
+    """Speed [m/s] (> 0) and lateral acceleration [m/s^2] from numbers, unit strings or numpy arrays."""
+    return (
+        checked(speed, "m/s", _POSITIVE_SPEED, "speed", show_unit=True),
+        checked(lateral_acceleration, "m/s**2", (lambda x: True, ""), "lateral_acceleration"),
+    )
 
 
 def check_roll_stability(effective_roll_stiffness: float) -> None:
@@ -677,82 +216,301 @@ def check_roll_stability(effective_roll_stiffness: float) -> None:
         )
 
 
-def evaluate(vehicle: Vehicle, design: Design, speed: object, lateral_acceleration: object = 0.0) -> dict[str, float]:
-    """Every metric of the car at a speed (and steady lateral acceleration), SI.
+def _wanted(kind: str, metrics: Sequence[str] | None) -> tuple[str, ...]:
+    names = tuple(registry(kind))
+    if metrics is None:
+        return names
+    if isinstance(metrics, str):
+        metrics = [metrics]
+    for name in metrics:
+        if name not in names:
+            raise InputError(f"metrics: unknown metric {name!r} for {kind} tyres{_suggest(name, names)}")
+    return tuple(dict.fromkeys(metrics))
+
+
+def _suggest(name: str, names: Sequence[str]) -> str:
+    from ..files import suggest
+
+    return suggest(name, names)
+
+
+def _needed(kind: str, wanted: tuple[str, ...]) -> tuple[str, ...]:
+    """The metrics to compute: those asked for and those the flags read."""
+    extra = ["effective_roll_stiffness", "equivalent_stability_factor", "natural_frequency_squared"]
+    if _TRANSIENT & set(wanted):
+        extra += ["reduced_roll_inertia", "mode_residual", "max_real_eigenvalue"]
+    if kind == "load_sensitive":
+        extra += ["lateral_acceleration_limit", "limit_balance", *_WHEEL_LOADS]
+    return tuple(dict.fromkeys((*wanted, *extra)))
+
+
+_WHEEL_LOADS = ("inner_wheel_load_front", "outer_wheel_load_front", "inner_wheel_load_rear", "outer_wheel_load_rear")
+
+
+@cache
+def _replay(kind: str, names: tuple[str, ...]) -> NumpyFunction:
+    return NumpyFunction(compiled_model(kind).subset(names))
+
+
+@cache
+def _diagnostics_replay() -> NumpyFunction:
+    return NumpyFunction(_diagnostics_function())
+
+
+def _rows(vehicle: Vehicle, design: Design) -> tuple[list, list, list]:
+    vehicle_rows = [getattr(vehicle, name) for name in Vehicle.field_names()]
+    tyre_rows = [] if vehicle.tyre is None else vehicle.tyre.values()
+    return vehicle_rows, [getattr(design, name) for name in Design.field_names()], tyre_rows
+
+
+def _raw(vehicle, design, speed, a_y, names: tuple[str, ...], batch: bool, progress=None) -> dict[str, Any]:
+    """Metric values: floats for one car (the casadi Function), arrays for many (its numpy replay)."""
+    kind = tyre_kind(vehicle)
+    v, d, tyre = _rows(vehicle, design)
+    if batch:
+        out = _replay(kind, names).rows(v, d, [speed], [a_y], tyre, progress=progress)[0]
+    else:
+        out = np.asarray(compiled_model(kind).subset(names)(v, d, speed, a_y, tyre)).ravel()
+    return dict(zip(names, out))
+
+
+def _diagnostics(vehicle, design, a_y, batch: bool) -> np.ndarray:
+    """Scaled residuals of the load-sensitive steady state: rows slip (2), limit (4), curvature (2)."""
+    v, d, tyre = _rows(vehicle, design)
+    if batch:
+        return _diagnostics_replay().rows(v, d, [a_y], tyre)[0]
+    return np.asarray(_diagnostics_function()(v, d, a_y, tyre)).reshape(-1, 1)
+
+
+def evaluate(
+    vehicle: Vehicle,
+    design: Design,
+    speed: object,
+    lateral_acceleration: object = 0.0,
+    metrics: Sequence[str] | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> dict[str, Any]:
+    """Metrics of a car at a speed (and steady lateral acceleration), SI; for one car or millions.
 
     Parameters
     ----------
     vehicle, design
-        The car and its roll design.
+        The car and its roll design. Any numeric field may be a numpy array (``design.replace(
+        roll_stiffness_front=np.linspace(2e4, 8e4, 100))``): the fields, ``speed`` and
+        ``lateral_acceleration`` broadcast against each other like numpy arrays and every value
+        returned is an array of the broadcast shape (bulk evaluation: the same SX graph replayed
+        with numpy, `rolldesign.vectorize`, about 10^7 designs/s for the steady-state metrics).
     speed
-        Forward speed V [m/s] or a unit string ("100 km/h").
+        Forward speed V [m/s] (> 0), a unit string ("100 km/h") or an array [m/s].
     lateral_acceleration
-        Steady lateral acceleration a_y [m/s^2] or a unit string ("0.5 g"); only the per-a_y
-        quantities (roll angle, steer angle, slip angles, wheel loads) depend on it.
+        Steady lateral acceleration a_y [m/s^2], a unit string ("0.5 g") or an array; only the
+        per-a_y quantities (roll angle, steer angle, slip angles, wheel loads) depend on it.
+    metrics
+        Names to compute (default: all of the car's tyre model). Asking only for what is needed
+        keeps bulk evaluation fast: the transient metrics are most of the graph.
+    progress
+        Bulk evaluation only: called with (designs done, total) as the work proceeds.
 
     Returns
     -------
     dict
         Metric name -> SI value (see `METRICS` and, for a car with load-sensitive tyres,
-        `TYRE_METRICS` for units). ``oscillatory_yaw_mode`` is 1.0 when the
-        equivalent 2-DOF model has an oscillatory yaw mode (P'^2 > 0) and 0.0 otherwise; then
-        ``natural_frequency`` and ``damping_ratio`` are NaN, documented as undefined.
-        ``characteristic_speed`` is present only for an understeering car, ``critical_speed`` only for
-        an oversteering one. ``modes_converged`` and ``directionally_stable`` (1.0/0.0) qualify the
-        transient metrics of the 3-DOF model (docs/transient.md): where they are 0.0 the metrics they
-        invalidate are NaN (see `flag_transient`).
-        With load-sensitive tyres ``wheel_lift_front`` / ``wheel_lift_rear`` are
-        1.0 when that axle's inner tyre has lifted (section 4 load <= 0; it then makes no force) and
-        0.0 otherwise; the yaw-rate gain, natural frequency, damping and stability factors stay those
-        of the linearisation at a_y = 0.
+        `TYRE_METRICS` for units), then the flags of `FLAGS` (1.0/0.0): where a flag is 0.0 the
+        metrics it covers are NaN, never a silent number. For one car, ``characteristic_speed`` is
+        present only for an understeering car and ``critical_speed`` only for an oversteering one
+        (neither at neutral steer, A' = 0); for arrays both are present, NaN where undefined.
+        ``oscillatory_yaw_mode`` = 0 (P'^2 <= 0, the equivalent 2-DOF car at or above its critical
+        speed) blanks ``natural_frequency`` and ``damping_ratio``; ``above_critical_speed`` marks a
+        ``yaw_rate_gain`` (then negative) that belongs to an unstable equilibrium. The transient metrics are
+        qualified by ``roll_inertia_consistent``, ``modes_converged`` and ``directionally_stable``
+        (docs/transient.md, `flag_transient`). With load-sensitive tyres ``wheel_lift_front`` /
+        ``wheel_lift_rear`` are 1.0 when that axle's inner tyre has lifted (section 4 load <= 0; it
+        then makes no force); the yaw-rate gain, natural frequency, damping and stability factors
+        stay those of the linearisation at a_y = 0.
 
     Raises
     ------
+    InputError
+        For a bad speed, lateral acceleration or metric name, or arrays that do not broadcast.
     RollInstabilityError
-        When the body is statically unstable in roll (K_phi <= m_S g h_s): no metric is meaningful.
+        One car only: the body is statically unstable in roll (K_phi <= m_S g h_s). Arrays flag it
+        in ``roll_stable`` instead.
     LimitExceededError
-        Load-sensitive tyres only: |a_y| is beyond `lateral_acceleration_limit` (no steady state).
+        One car with load-sensitive tyres: |a_y| is beyond `lateral_acceleration_limit` (no steady
+        state). Arrays flag it in ``steady_state_exists``.
     ConvergenceError
-        Load-sensitive tyres only: a Newton solve did not converge (within a hair of the limit).
+        One car with load-sensitive tyres: a Newton solve did not converge (within a hair of the
+        limit). Arrays flag it in ``steady_state_converged``.
     """
     speed, a_y = operating_point(speed, lateral_acceleration)
-    result = metric_values(vehicle, design, speed, a_y)
-    check_roll_stability(result["effective_roll_stiffness"])
-    if tyre_kind(vehicle) == "load_sensitive":
-        check_steady_state(vehicle, design, a_y, result)
-        result["wheel_lift_front"] = float(
-            result["inner_wheel_load_front"] <= 0 or result["outer_wheel_load_front"] <= 0
-        )
-        result["wheel_lift_rear"] = float(result["inner_wheel_load_rear"] <= 0 or result["outer_wheel_load_rear"] <= 0)
-    oscillatory = result["natural_frequency_squared"] > 0
-    result["oscillatory_yaw_mode"] = float(oscillatory)
-    if not oscillatory:
-        result["natural_frequency"] = result["damping_ratio"] = math.nan
-    for name in CONDITIONAL:
+    kind = tyre_kind(vehicle)
+    wanted = _wanted(kind, metrics)
+    tyre = () if vehicle.tyre is None else (vehicle.tyre.front, vehicle.tyre.rear)
+    shape = batch_shape(
+        speed,
+        a_y,
+        *(getattr(x, n) for x in (vehicle, design) for n in x.field_names()),
+        *(getattr(t, n) for t in tyre for n in t.field_names()),
+    )
+    batch = any(np.ndim(x) for x in (speed, a_y)) or bool(vehicle.shape or design.shape)
+    batch = batch or any(t.shape for t in tyre)
+    raw = _raw(vehicle, design, speed, a_y, _needed(kind, wanted), batch, progress)
+    flags = _flag(raw, kind, wanted, speed, vehicle, design, a_y, batch)
+    if batch:
+        result = {name: np.broadcast_to(raw[name], shape) for name in wanted}
+        return result | {name: np.broadcast_to(np.asarray(flag, dtype=float), shape) for name, flag in flags.items()}
+    check_roll_stability(float(raw["effective_roll_stiffness"]))
+    if kind == "load_sensitive":
+        _raise_for_steady_state(float(a_y), raw, flags)
+    result = {name: float(raw[name]) for name in wanted}
+    for name in CONDITIONAL & set(wanted):
         if not math.isfinite(result[name]):
             del result[name]
-    flag_transient(result)
-    return result
+    return result | {name: float(flag) for name, flag in flags.items()}
 
 
-def flag_transient(result: dict[str, float]) -> None:
-    """Add ``roll_inertia_consistent``, ``modes_converged`` and ``directionally_stable`` (1.0/0.0);
-    blank what they invalidate.
+def _flag(raw: dict, kind: str, wanted, speed, vehicle, design, a_y, batch: bool) -> dict[str, Any]:
+    """Compute the flags of `FLAGS` and blank (NaN) in ``raw`` what each 0 invalidates."""
+
+    def blank(names, keep) -> None:
+        if np.all(keep):
+            return
+        for name in names:
+            if name in raw:
+                raw[name] = np.where(keep, raw[name], math.nan)
+
+    flags: dict[str, Any] = {}
+    stable = raw["effective_roll_stiffness"] > 0
+    flags["roll_stable"] = stable
+    blank([n for n in raw if n != "effective_roll_stiffness"], stable)
+    a = raw["equivalent_stability_factor"]
+    flags["understeering"], flags["oversteering"] = a > 0, a < 0
+    blank(["characteristic_speed"], a > 0)
+    blank(["critical_speed"], a < 0)
+    above = a * speed**2 <= -1
+    flags["above_critical_speed"] = above
+    oscillatory = raw["natural_frequency_squared"] > 0
+    flags["oscillatory_yaw_mode"] = oscillatory
+    blank(["natural_frequency", "damping_ratio"], oscillatory)
+    if _TRANSIENT & set(wanted):
+        flags |= flag_transient(raw)
+    if kind == "load_sensitive":
+        residual = _diagnostics(vehicle, design, a_y, batch)
+        slip, limit, curvature = residual[:2], residual[2:6], residual[6:]
+        limit_ok = np.all(np.abs(limit) < CONVERGENCE_TOLERANCE, axis=0) & np.all(curvature < 0, axis=0)
+        exists = np.abs(a_y) <= raw["lateral_acceleration_limit"]
+        slip_ok = np.all(np.abs(slip) < CONVERGENCE_TOLERANCE, axis=0)
+        if not batch:
+            limit_ok, slip_ok = limit_ok[0], slip_ok[0]
+            raw["_limit_residual"], raw["_slip_ok"], raw["_limit_ok"] = np.abs(limit).max(), slip_ok, limit_ok
+        flags["steady_state_exists"] = exists & limit_ok
+        flags["steady_state_converged"] = limit_ok & slip_ok
+        per_a_y = [n for n in raw if n in _PER_A_Y]
+        blank([n for n in raw if n in TYRE_METRICS or n in per_a_y], limit_ok)
+        blank(per_a_y, exists & slip_ok)
+        for axle in ("front", "rear"):
+            inner, outer = raw[f"inner_wheel_load_{axle}"], raw[f"outer_wheel_load_{axle}"]
+            flags[f"wheel_lift_{axle}"] = (inner <= 0) | (outer <= 0)
+    return flags
+
+
+#: Metrics of the load-sensitive kind that depend on a_y (undefined where there is no steady state).
+_PER_A_Y = {
+    "roll_angle",
+    "steer_angle",
+    "front_slip_angle",
+    "rear_slip_angle",
+    "side_slip_angle",
+    "understeer_gradient",
+    "understeer_angle",
+    "inner_wheel_load_front",
+    "inner_wheel_load_rear",
+    "outer_wheel_load_front",
+    "outer_wheel_load_rear",
+    "wheel_lift_margin_front",
+    "wheel_lift_margin_rear",
+    "equivalent_cornering_stiffness_front",
+    "equivalent_cornering_stiffness_rear",
+}
+
+
+def _raise_for_steady_state(a_y: float, raw: dict, flags: dict) -> None:
+    """One car with load-sensitive tyres: raise unless its steady state at ``a_y`` exists and was solved.
+
+    Raises
+    ------
+    ConvergenceError
+        When the limit solve did not converge to a force maximum (a car outside the model's range).
+    LimitExceededError
+        When |a_y| is above `lateral_acceleration_limit` (no steady state exists).
+    ConvergenceError
+        When the slip-angle solve did not converge (only within a hair of the limit).
+    """
+    if not raw["_limit_ok"]:
+        raise ConvergenceError(
+            f"the limit lateral acceleration could not be solved (scaled residuals {raw['_limit_residual']:.2g}): "
+            "check the [tyre] table and the design"
+        )
+    limit = float(raw["lateral_acceleration_limit"])
+    if not flags["steady_state_exists"]:
+        axle = "front" if raw["limit_balance"] > 0 else "rear"
+        raise LimitExceededError(
+            f"lateral_acceleration = {convert(a_y, 'm/s**2', 'g'):.4g} g: beyond the steady-state "
+            f"limit of {convert(limit, 'm/s**2', 'g'):.4g} g ({axle} axle saturates first), no steady state"
+        )
+    if not raw["_slip_ok"]:
+        raise ConvergenceError(
+            f"lateral_acceleration = {convert(a_y, 'm/s**2', 'g'):.4g} g: the slip angles could not "
+            f"be solved this close to the limit of {convert(limit, 'm/s**2', 'g'):.4g} g"
+        )
+
+
+def flag_transient(result: dict[str, Any]) -> dict[str, Any]:
+    """``roll_inertia_consistent``, ``modes_converged`` and ``directionally_stable``; blanks in ``result``
+    what they invalidate, and (for floats) adds them to ``result`` as 1.0/0.0.
 
     When the mass matrix is not positive definite (``reduced_roll_inertia`` <= 0) or the modal
     factorisation did not converge (``mode_residual`` above `modes.RESIDUAL_TOLERANCE`), every mode,
-    step and frequency metric is set to NaN; when the car has no stable steady state
-    (``max_real_eigenvalue >= 0``) the step and frequency metrics are NaN.
+    step and frequency metric is NaN; when the car has no stable steady state
+    (``max_real_eigenvalue >= 0``) the step and frequency metrics are NaN. Works on floats and arrays.
     """
-    consistent = result["reduced_roll_inertia"] > 0
-    result["roll_inertia_consistent"] = float(consistent)
-    converged = consistent and result["mode_residual"] < modes.RESIDUAL_TOLERANCE
-    result["modes_converged"] = float(converged)
-    if not converged:
-        for name in (*MODE_METRICS, *RESPONSE_METRICS):
-            result[name] = math.nan
-    stable = converged and result["max_real_eigenvalue"] < 0
-    result["directionally_stable"] = float(stable)
-    if not stable:
-        for name in RESPONSE_METRICS:
-            result[name] = math.nan
+    consistent = np.asarray(result["reduced_roll_inertia"]) > 0
+    converged = consistent & (np.asarray(result["mode_residual"]) < modes.RESIDUAL_TOLERANCE)
+    stable = converged & (np.asarray(result["max_real_eigenvalue"]) < 0)
+    scalar = consistent.ndim == 0
+    for names, keep in (((*MODE_METRICS, *RESPONSE_METRICS), converged), (RESPONSE_METRICS, stable)):
+        for name in names:
+            if name in result:
+                value = np.where(keep, result[name], math.nan)
+                result[name] = float(value) if scalar else value
+    flags = {"roll_inertia_consistent": consistent, "modes_converged": converged, "directionally_stable": stable}
+    if scalar:
+        result.update({name: float(flag) for name, flag in flags.items()})
+    return flags
+
+
+__all__ = [
+    "CONDITIONAL",
+    "CONVERGENCE_TOLERANCE",
+    "FLAGS",
+    "KINDS",
+    "METRICS",
+    "MODE_METRICS",
+    "RESPONSE_METRICS",
+    "STEADY_STATE_METRICS",
+    "TYRE_METRICS",
+    "CompiledModel",
+    "Metric",
+    "check_roll_stability",
+    "compiled_model",
+    "evaluate",
+    "expressions",
+    "flag_transient",
+    "metric_info",
+    "metric_values",
+    "model_for",
+    "operating_point",
+    "registry",
+    "tyre_kind",
+    "tyre_values",
+]

@@ -1,7 +1,7 @@
 """Design optimisation: studies (variables, targets, constraints), the IPOPT problem, results."""
 
 from .result import ConstraintResult, Result, TargetResult
-from .solve import optimize
+from .solve import optimize, optimize_many
 from .study import Constraint, Objective, Study, Target, Variable, load_study
 
 __all__ = [
@@ -15,4 +15,5 @@ __all__ = [
     "Variable",
     "load_study",
     "optimize",
+    "optimize_many",
 ]

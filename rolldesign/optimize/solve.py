@@ -1,9 +1,19 @@
 """`optimize`: solve a study with IPOPT (multi-start, optionally in processes), check the answer
-independently and assemble the `Result`."""
+independently and assemble the `Result`; `optimize_many` solves many studies.
+
+Parallel work goes to processes, never threads (CasADi solvers are not thread-safe to share): pass
+any `concurrent.futures.Executor` whose workers are processes -- a `ProcessPoolExecutor`, or e.g.
+``dask.distributed.Client(...).get_executor()`` on a cluster. Each worker process builds a study's
+solver once (`problem_for` caches it per process) and reuses it for every later task of the same
+structure, so a pool kept alive across calls pays the build only once.
+"""
 
 from __future__ import annotations
 
 import math
+import os
+from collections.abc import Iterable, Sequence
+from concurrent.futures import Executor
 
 import numpy as np
 
@@ -36,6 +46,7 @@ def optimize(
     verbose: bool = False,
     initial: Result | None = None,
     workers: int = 1,
+    executor: Executor | None = None,
 ) -> Result:
     """Solve a design study with IPOPT.
 
@@ -54,8 +65,14 @@ def optimize(
         Start from this earlier result's design instead of the baseline (a warm start along a
         continuation, e.g. a Pareto front). The change penalty still measures from the baseline.
     workers
-        Solve the starting points in this many processes (each builds its own solver once); pays
-        off for many starts of an expensive study (`benchmarks/multistart.py`).
+        Solve the starting points in this many new processes (each builds its own solver once);
+        pays off only for many starts (`benchmarks/run.py`: the pool's start-up costs about a second).
+    executor
+        Solve the starting points on this `concurrent.futures.Executor` (process-based: a
+        `ProcessPoolExecutor` or a dask client's executor) instead; kept alive across calls, its
+        workers keep their built solvers, so even tens of starts gain. The starts go in two chunks
+        per worker; ``workers`` > 1 then says how many workers the executor has (default: its
+        ``_max_workers`` if it has one, else the number of cores).
 
     Returns
     -------
@@ -71,11 +88,13 @@ def optimize(
         points += list(latin_hypercube(starts - 1, len(study.variables), seed))
     if workers < 1:
         raise InputError(f"workers = {workers}: expected at least 1")
-    if workers > 1 and len(points) > 1:
-        solved = _run_in_processes(study, points, workers)
+    if executor is not None and len(points) > 1:
+        runs = _run_on(executor, study, points, _size_of(executor, workers))
+    elif workers > 1 and len(points) > 1:
+        with _process_pool(workers) as pool:
+            runs = _run_on(pool, study, points, workers)
     else:
-        solved = [run_ipopt(problem, numbers, z0, verbose) for z0 in points]
-    runs = [(run, run.converged and diagnosis.feasible(study, problem, numbers, run.z)) for run in solved]
+        runs = _solve_points(study, points, verbose)
     good = [run for run, ok in runs if ok]
     best = min(good or [run for run, _ in runs], key=lambda r: r.objective if math.isfinite(r.objective) else math.inf)
     reached = sum(abs(r.objective - best.objective) <= 1e-6 * max(1.0, abs(best.objective)) for r in good)
@@ -94,26 +113,85 @@ def optimize(
     )
 
 
-def _solve_chunk(study: Study, points: list[np.ndarray]) -> list[Solve]:
-    """Worker process: build (once per process) and solve from each starting point."""
+def _solve_points(study: Study, points: Sequence[np.ndarray], verbose: bool = False) -> list[tuple[Solve, bool]]:
+    """Solve from each starting point; each run with whether it is feasible on re-evaluation.
+
+    Also the task a worker process runs: the solver is built once per process and structure.
+    """
     problem = problem_for(structure_of(study))
     numbers = numbers_of(study, problem)
-    return [run_ipopt(problem, numbers, z0, False) for z0 in points]
+    runs = []
+    for z0 in points:
+        run = run_ipopt(problem, numbers, z0, verbose)
+        runs.append((run, run.converged and diagnosis.feasible(study, problem, numbers, run.z)))
+    return runs
 
 
-def _run_in_processes(study: Study, points: list[np.ndarray], workers: int) -> list[Solve]:
+def _run_on(executor: Executor, study: Study, points: list[np.ndarray], workers: int) -> list[tuple[Solve, bool]]:
+    """The starting points in contiguous chunks on ``executor`` (two per worker), in their order."""
+    count = min(len(points), 2 * max(1, workers))
+    bounds = np.linspace(0, len(points), count + 1).round().astype(int)
+    futures = [executor.submit(_solve_points, study, points[a:b]) for a, b in zip(bounds[:-1], bounds[1:])]
+    return [run for future in futures for run in future.result()]
+
+
+def _size_of(executor: Executor, workers: int) -> int:
+    """How many workers ``executor`` has: ``workers`` when given (> 1), else what it says, else the cores."""
+    return workers if workers > 1 else getattr(executor, "_max_workers", None) or os.cpu_count() or 1
+
+
+def _process_pool(workers: int) -> Executor:
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
-    chunks = [points[i::workers] for i in range(workers)]
     context = multiprocessing.get_context("spawn")  # CasADi objects are not fork-safe to share
-    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-        results = list(pool.map(_solve_chunk, [study] * len(chunks), chunks))
-    order = [i for k in range(workers) for i in range(k, len(points), workers)]
-    solved: list[Solve] = [None] * len(points)  # type: ignore[list-item]
-    for index, run in zip(order, (run for chunk in results for run in chunk)):
-        solved[index] = run
-    return solved
+    return ProcessPoolExecutor(max_workers=workers, mp_context=context)
+
+
+def optimize_many(
+    studies: Iterable[Study],
+    workers: int = 1,
+    executor: Executor | None = None,
+    **options,
+) -> list[Result]:
+    """Solve many studies (e.g. one per target value or per car), optionally across processes.
+
+    Parameters
+    ----------
+    studies
+        The studies; studies of one structure (same variables, targets, constraints) share a solver.
+    workers
+        Solve in this many new processes (with ``executor``: how many workers it has, as in `optimize`).
+    executor
+        A process-based `concurrent.futures.Executor` to solve on (see the module notes).
+    **options
+        Passed to `optimize` for every study (``starts``, ``seed``, ``verbose``).
+
+    Returns
+    -------
+    list of Result
+        One per study, in order.
+    """
+    studies = list(studies)
+    if workers < 1:
+        raise InputError(f"workers = {workers}: expected at least 1")
+    if executor is None and (workers == 1 or len(studies) < 2):
+        return [optimize(study, **options) for study in studies]
+    if executor is not None:
+        return _many_on(executor, studies, _size_of(executor, workers), options)
+    with _process_pool(workers) as pool:
+        return _many_on(pool, studies, workers, options)
+
+
+def _many_on(executor: Executor, studies: list[Study], workers: int, options: dict) -> list[Result]:
+    count = min(len(studies), 2 * max(1, workers))
+    bounds = np.linspace(0, len(studies), count + 1).round().astype(int)
+    futures = [executor.submit(_optimize_chunk, studies[a:b], options) for a, b in zip(bounds[:-1], bounds[1:])]
+    return [result for future in futures for result in future.result()]
+
+
+def _optimize_chunk(studies: list[Study], options: dict) -> list[Result]:
+    return [optimize(study, **options) for study in studies]
 
 
 def _result(
@@ -212,4 +290,4 @@ def _report_point(study: Study) -> OperatingPoint:
     return OperatingPoint(speeds[0] if speeds else DEFAULT_SPEED, accelerations[0] if accelerations else 0.0)
 
 
-__all__ = ["optimize"]
+__all__ = ["optimize", "optimize_many"]
