@@ -175,6 +175,11 @@ FLAGS = {
     "roll_inertia_consistent": "3-DOF mass matrix positive definite; 0: mode, step and frequency metrics NaN",
     "modes_converged": "modal factorisation converged; 0: mode, step and frequency metrics NaN",
     "directionally_stable": "3-DOF max real eigenvalue < 0; 0: step and frequency metrics NaN",
+    "yaw_mode_defined": "the yaw factor's c > 0 (else a real pair of opposite sign, e.g. above the critical speed); "
+    "0: yaw_natural_frequency, yaw_damping_ratio NaN",
+    "roll_mode_defined": "the roll factor's c > 0; 0: roll_natural_frequency, roll_damping_ratio NaN",
+    "yaw_rate_response_in_range": "the yaw rate reaches 90 % within the step search (30 s); 0: response time NaN",
+    "yaw_rate_bandwidth_in_range": "the -3 dB point lies in 0.01-100 Hz; 0: yaw_rate_bandwidth NaN",
     "steady_state_exists": "tyres: |a_y| within the limit; 0: per-a_y metrics NaN (single car: LimitExceededError)",
     "steady_state_converged": "tyres: the Newton solves converged; 0: per-a_y (or all tyre) metrics NaN",
     "wheel_lift_front": "tyres: an inner front tyre has lifted (it makes no force)",
@@ -472,7 +477,10 @@ def flag_transient(result: dict[str, Any]) -> dict[str, Any]:
     When the mass matrix is not positive definite (``reduced_roll_inertia`` <= 0) or the modal
     factorisation did not converge (``mode_residual`` above `modes.RESIDUAL_TOLERANCE`), every mode,
     step and frequency metric is NaN; when the car has no stable steady state
-    (``max_real_eigenvalue >= 0``) the step and frequency metrics are NaN. Works on floats and arrays.
+    (``max_real_eigenvalue >= 0``) the step and frequency metrics are NaN. ``yaw_rate_response_in_range``
+    and ``yaw_rate_bandwidth_in_range`` say whether those two were found within their search ranges
+    (NaN otherwise, docs/transient.md); ``yaw_mode_defined`` / ``roll_mode_defined`` whether a mode's
+    quadratic has c > 0, so that its natural frequency and damping ratio exist. Works on floats and arrays.
     """
     consistent = np.asarray(result["reduced_roll_inertia"]) > 0
     converged = consistent & (np.asarray(result["mode_residual"]) < modes.RESIDUAL_TOLERANCE)
@@ -484,6 +492,18 @@ def flag_transient(result: dict[str, Any]) -> dict[str, Any]:
                 value = np.where(keep, result[name], math.nan)
                 result[name] = float(value) if scalar else value
     flags = {"roll_inertia_consistent": consistent, "modes_converged": converged, "directionally_stable": stable}
+    # searched on bounded grids (step.MAX_TIME, frequency.GRID): e.g. just below an oversteering car's
+    # critical speed the yaw rate rises too slowly and the bandwidth falls below 0.01 Hz
+    for name, flag in (
+        ("yaw_natural_frequency", "yaw_mode_defined"),
+        ("roll_natural_frequency", "roll_mode_defined"),
+        ("yaw_rate_response_time", "yaw_rate_response_in_range"),
+        ("yaw_rate_bandwidth", "yaw_rate_bandwidth_in_range"),
+    ):
+        if name in result:
+            flags[flag] = (converged if flag.endswith("defined") else stable) & ~np.isnan(
+                np.asarray(result[name], dtype=float)
+            )
     if scalar:
         result.update({name: float(flag) for name, flag in flags.items()})
     return flags
