@@ -1,45 +1,88 @@
-"""Benchmark: multi-start of the transient study, serial against worker processes, in one run.
+"""Benchmark: 64-start multi-start, serial against two worker processes, in one run.
 
-Run: python benchmarks/multistart.py [--starts N ...] [--workers W]
-Each worker process imports CasADi and builds the solver once (about a second), so processes pay
-off only for many starts of an expensive study; the printed break-even says where.
+Run: python benchmarks/multistart.py [--starts N] [--workers W]
+Two pools are timed: a warm `ProcessPoolExecutor` passed as ``executor=`` (kept alive, its workers
+keep their built solvers: the goal is >= 1.7x on two processes) and ``workers=W`` (a new pool per
+call: pays process start-up, CasADi import and the solver build every time).
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import multiprocessing
 import os
+import statistics
 import time
+from concurrent.futures import ProcessPoolExecutor
+from importlib.resources import files
 from pathlib import Path
 
 from rolldesign.optimize import load_study, optimize
 
-STUDY = Path(__file__).resolve().parents[1] / "studies" / "transient_roll_damping.toml"
+STUDIES = {
+    "default": files("rolldesign") / "examples" / "default_study.toml",
+    "transient": Path(__file__).resolve().parents[1] / "studies" / "transient_roll_damping.toml",
+}
+
+
+def _timed(fn, repeats: int):
+    times, value = [], None
+    for _ in range(repeats):
+        tic = time.perf_counter()
+        value = fn()
+        times.append(time.perf_counter() - tic)
+    return statistics.median(times), value
+
+
+def run(starts: int = 64, workers: int = 2, repeats: int = 3) -> dict:
+    out = {"starts": starts, "workers": workers, "cores": os.cpu_count()}
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(workers, mp_context=context) as pool:
+        for label, path in STUDIES.items():
+            study = load_study(path)
+            optimize(study)  # build in this process (not timed)
+            optimize(study, starts=2 * workers, executor=pool)  # and in the workers (not timed)
+            t_serial, serial = _timed(lambda s=study: optimize(s, starts=starts, seed=1), repeats)
+            t_pool, pooled = _timed(lambda s=study: optimize(s, starts=starts, seed=1, executor=pool), repeats)
+            tic = time.perf_counter()
+            cold = optimize(study, starts=starts, seed=1, workers=workers)
+            t_cold = time.perf_counter() - tic
+            same = all(r.objective == serial.objective and r.design == serial.design for r in (pooled, cold))
+            out[label] = {
+                "serial_seconds": t_serial,
+                "warm_pool_seconds": t_pool,
+                "warm_pool_speedup": t_serial / t_pool,
+                "new_pool_seconds": t_cold,
+                "new_pool_speedup": t_serial / t_cold,
+                "same_answer": same,
+                "starts_reached_best": serial.starts_reached,
+                "milliseconds_per_start_serial": t_serial / starts * 1e3,
+            }
+    return out
+
+
+def report(r: dict) -> str:
+    lines = [f"multi-start: {r['starts']} starts, {r['workers']} worker processes on {r['cores']} cores"]
+    for label in STUDIES:
+        x = r[label]
+        lines.append(
+            f"  {label:9s} study: serial {x['serial_seconds']:6.3f} s "
+            f"({x['milliseconds_per_start_serial']:.1f} ms/start), warm pool {x['warm_pool_seconds']:6.3f} s "
+            f"({x['warm_pool_speedup']:.2f}x; goal >= 1.7x), "
+            f"new pool {x['new_pool_seconds']:6.3f} s ({x['new_pool_speedup']:.2f}x); same answer: {x['same_answer']}"
+        )
+    return "\n".join(lines)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--starts", type=int, nargs="+", default=[20, 80, 160])
-    parser.add_argument("--workers", type=int, default=os.cpu_count() or 2)
+    parser.add_argument("--starts", type=int, default=64)
+    parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
-    study = load_study(STUDY)
-    optimize(study)  # build in this process first (not timed)
-    print(
-        f"{STUDY.name}: {len(study.variables)} variables, {len(study.constraints)} constraints "
-        f"(3-DOF step-response metrics); {args.workers} worker processes, {os.cpu_count()} cores"
-    )
-    for starts in args.starts:
-        tic = time.perf_counter()
-        serial = optimize(study, starts=starts, seed=1)
-        t_serial = time.perf_counter() - tic
-        tic = time.perf_counter()
-        parallel = optimize(study, starts=starts, seed=1, workers=args.workers)
-        t_parallel = time.perf_counter() - tic
-        same = serial.objective == parallel.objective and serial.starts_reached == parallel.starts_reached
-        print(
-            f"  {starts:4d} starts: serial {t_serial:6.2f} s, {args.workers} processes {t_parallel:6.2f} s "
-            f"({t_serial / t_parallel:4.2f}x), same answer: {same}, {serial.starts_reached}/{starts} reached the best"
-        )
+    r = run(args.starts, args.workers)
+    print(report(r))
+    print(json.dumps(r, indent=2))
 
 
 if __name__ == "__main__":

@@ -8,7 +8,9 @@ replayed once with numpy arrays in its work registers, so N designs cost one pas
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
 
 import casadi as ca
 import numpy as np
@@ -67,6 +69,8 @@ _UNARY = {
 
 #: Points per pass of the replay: small enough that the work registers stay in cache.
 CHUNK = 8192
+#: Threads for batches of many chunks (one per core, at most 4).
+THREADS = min(4, os.cpu_count() or 1)
 
 ArrayLike = float | Sequence[float] | np.ndarray
 
@@ -117,11 +121,13 @@ class NumpyFunction:
         *inputs: Sequence[ArrayLike],
         chunk: int = CHUNK,
         progress: Callable[[int, int], None] | None = None,
+        threads: int | None = None,
     ) -> list[np.ndarray]:
         """Evaluate with each input given row by row; rows broadcast against each other.
 
         Returns one array per output, of shape ``(n_out, *broadcast shape)``. Large batches are
-        evaluated ``chunk`` points at a time; ``progress(done, total)`` is called after each.
+        evaluated ``chunk`` points at a time, in ``threads`` threads (default `THREADS`; numpy
+        releases the GIL inside its ufuncs); ``progress(done, total)`` is called after each chunk.
         """
         f = self.function
         for i, rows in enumerate(inputs):
@@ -137,11 +143,26 @@ class NumpyFunction:
                 progress(total, total)
         else:
             flat = [[_flat(row, shape) for row in rows] for rows in arrays]
-            for start in range(0, total, chunk):
-                part = slice(start, min(start + chunk, total))
+            parts = [slice(start, min(start + chunk, total)) for start in range(0, total, chunk)]
+
+            def work(part: slice) -> slice:
                 self._replay([[row if row.size == 1 else row[part] for row in rows] for rows in flat], outputs, part)
-                if progress is not None:
-                    progress(part.stop, total)
+                return part
+
+            threads = THREADS if threads is None else threads
+            if threads > 1 and len(parts) >= 2 * threads:
+                # numpy's ufuncs release the GIL: chunks in threads use every core (each thread has its
+                # own work registers and writes its own columns of the outputs)
+                with ThreadPoolExecutor(threads) as pool:
+                    finished = pool.map(work, parts)
+                    for part in finished:
+                        if progress is not None:
+                            progress(part.stop, total)
+            else:
+                for part in parts:
+                    work(part)
+                    if progress is not None:
+                        progress(part.stop, total)
         return [out.reshape(out.shape[0], *shape) for out in outputs]
 
     def _replay(self, inputs: list[list[np.ndarray]], outputs: list[np.ndarray], part: slice, shape=None) -> None:

@@ -1,0 +1,118 @@
+"""Benchmark: building and re-solving the 8-variable default study, IPOPT (exact derivatives, built
+once) against scipy SLSQP with finite-difference gradients on the identical NLP, in one process.
+
+Run: python benchmarks/resolve.py [--solves N]
+Goals (issue 7): median re-solve <= 5 ms and >= 10x faster than SLSQP-FD.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import time
+from importlib.resources import files
+
+import casadi as ca
+import numpy as np
+from scipy.optimize import minimize
+
+from rolldesign.optimize import Target, load_study, optimize
+from rolldesign.optimize.numbers import numbers_of, structure_of
+from rolldesign.optimize.problem import Problem, problem_for
+
+
+def _slsqp(problem, g_fn, numbers):
+    """scipy SLSQP on the same objective, constraints and bounds; gradients by finite differences."""
+    p, lbg, ubg = numbers.p, np.array(numbers.lbg), np.array(numbers.ubg)
+    low, high = np.isfinite(lbg), np.isfinite(ubg)
+
+    def g(z):
+        return np.asarray(g_fn(z, p)).ravel()
+
+    constraints = [
+        {"type": "ineq", "fun": lambda z: (g(z) - lbg)[low]},
+        {"type": "ineq", "fun": lambda z: (ubg - g(z))[high]},
+    ]
+    return minimize(
+        lambda z: float(problem.objective(z, p)),
+        numbers.start,
+        method="SLSQP",
+        bounds=[(0, 1)] * len(numbers.start),
+        constraints=constraints,
+        options={"maxiter": 500, "ftol": 1e-12},
+    )
+
+
+def run(solves: int = 100) -> dict:
+    study = load_study(files("rolldesign") / "examples" / "default_study.toml")
+    assert len(study.variables) == 8
+    requested = np.linspace(2.0, 3.0, solves)  # understeer targets [deg/g], re-solved in turn
+    studies = [
+        study.replace(targets=(Target("understeer_gradient", f"{u} deg/g"), *study.targets[1:])) for u in requested
+    ]
+    tic = time.perf_counter()
+    assert Problem(structure_of(study)).solver is not None  # a fresh build: symbolic NLP + IPOPT instance
+    build = time.perf_counter() - tic
+    optimize(studies[0])  # the cached build every later solve reuses (not timed)
+
+    solver_times, full_times, iterations = [], [], []
+    for s in studies:
+        tic = time.perf_counter()
+        result = optimize(s)
+        full_times.append(time.perf_counter() - tic)
+        solver_times.append(result.solve_time)
+        iterations.append(result.iterations)
+        assert result.success, result.message
+
+    problem = problem_for(structure_of(study))
+    g_fn = ca.Function("g", [problem.z, problem.params.vector], [problem.g])
+    slsqp, agreement = [], []
+    for s in studies[:: max(1, solves // 20)]:
+        numbers = numbers_of(s, problem)
+        tic = time.perf_counter()
+        out = _slsqp(problem, g_fn, numbers)
+        slsqp.append(time.perf_counter() - tic)
+        agreement.append(abs(out.fun - optimize(s).objective) / max(1e-12, abs(out.fun)))
+    median_solver, median_full, median_slsqp = (statistics.median(x) for x in (solver_times, full_times, slsqp))
+    return {
+        "variables": len(study.variables),
+        "build_seconds": build,
+        "resolves": len(studies),
+        "median_resolve_ms": median_solver * 1e3,
+        "median_optimize_ms": median_full * 1e3,
+        "median_iterations": statistics.median(iterations),
+        "slsqp_fd_median_ms": median_slsqp * 1e3,
+        "speedup_over_slsqp_fd": median_slsqp / median_solver,
+        "speedup_over_slsqp_fd_full_optimize": median_slsqp / median_full,
+        "objective_agreement_median_relative": statistics.median(agreement),
+    }
+
+
+def report(r: dict) -> str:
+    return "\n".join(
+        [
+            f"re-solve: {r['variables']}-variable default study, {r['resolves']} targets re-solved in one process",
+            f"  build (symbolic NLP + IPOPT)         {r['build_seconds'] * 1e3:8.1f} ms   (once per study structure)",
+            f"  IPOPT solve, median                  {r['median_resolve_ms']:8.2f} ms   (goal <= 5 ms; "
+            f"{r['median_iterations']:.0f} iterations)",
+            f"  optimize() incl. re-evaluation       {r['median_optimize_ms']:8.2f} ms",
+            f"  scipy SLSQP, finite differences      {r['slsqp_fd_median_ms']:8.2f} ms",
+            f"  speed-up over SLSQP-FD               {r['speedup_over_slsqp_fd']:8.1f} x    (goal >= 10x; "
+            f"{r['speedup_over_slsqp_fd_full_optimize']:.1f}x counting the whole optimize())",
+            f"  objectives agree to (median, relative) {r['objective_agreement_median_relative']:.1e}",
+        ]
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--solves", type=int, default=100)
+    args = parser.parse_args()
+    r = run(args.solves)
+    print(report(r))
+    print(json.dumps(r, indent=2))
+
+
+if __name__ == "__main__":
+    main()
