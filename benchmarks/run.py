@@ -30,14 +30,72 @@ def machine() -> dict:
         "casadi": casadi.__version__,
         "numpy": numpy.__version__,
         "cores": os.cpu_count(),
-        "processor": platform.processor() or platform.machine(),
+        "processor": _cpu_model(),
     }
+
+
+def _cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def markdown(summary: dict) -> str:
+    """The README's speed table from a summary."""
+    r, b, m = summary["resolve"], summary["bulk"], summary["multistart"]
+    d, t = m["default"], m["transient"]
+    rows = [
+        ("default study (8 variables): build", f"{r['build_seconds'] * 1e3:.0f} ms", "once per study structure"),
+        ("re-solve, median IPOPT time", f"{r['median_resolve_ms']:.2f} ms", "goal ≤ 5 ms"),
+        (
+            "re-solve vs scipy SLSQP, finite differences",
+            f"{r['speedup_over_slsqp_fd']:.1f}× faster",
+            f"goal ≥ 10×; SLSQP {r['slsqp_fd_median_ms']:.0f} ms",
+        ),
+        (
+            f"bulk: {b['metrics']} steady-state metrics, 10⁶ designs",
+            f"{b['designs_per_second'] / 1e6:.1f} M designs/s",
+            "goal ≥ 5 M/s",
+        ),
+        (
+            "bulk vs hand-written vectorised numpy",
+            f"{b['ratio_to_hand_written_numpy']:.2f}× its time",
+            f"goal ≤ 2×; numpy {b['hand_written_numpy_designs_per_second'] / 1e6:.1f} M/s",
+        ),
+        ("bulk vs casadi `Function.map`, numpy in/out", f"{b['speedup_over_function_map']:.0f}× faster", ""),
+        (
+            f"multi-start, {m['starts']} starts, 2 processes (warm pool)",
+            f"{d['warm_pool_speedup']:.2f}×",
+            f"goal ≥ 1.7×; serial {d['serial_seconds']:.2f} s",
+        ),
+        (
+            f"multi-start, {m['starts']} starts, transient study (warm pool)",
+            f"{t['warm_pool_speedup']:.2f}×",
+            f"serial {t['serial_seconds']:.2f} s",
+        ),
+        (
+            f"multi-start, {m['starts']} starts, new pool per call",
+            f"{d['new_pool_speedup']:.2f}×",
+            "process start-up dominates",
+        ),
+    ]
+    machine = summary["machine"]
+    head = (
+        f"Measured on {machine['cores']} cores ({machine['processor']}), Python {machine['python']}, "
+        f"CasADi {machine['casadi']}, numpy {machine['numpy']}:\n\n| measure | figure | note |\n|---|---|---|\n"
+    )
+    return head + "\n".join(f"| {a} | {b_} | {c} |" for a, b_, c in rows)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer solves and designs (a smoke run)")
     parser.add_argument("--json", metavar="FILE", help="also write the JSON summary to FILE")
+    parser.add_argument("--markdown", action="store_true", help="also print the README's table")
     args = parser.parse_args()
     summary = {"machine": machine()}
     summary["resolve"] = r = resolve.run(20 if args.quick else 100)
@@ -55,6 +113,8 @@ def main() -> None:
     }
     text = json.dumps(summary, indent=2)
     print(text)
+    if args.markdown:
+        print(markdown(summary))
     if args.json:
         from rolldesign.output import write_atomic
 
