@@ -6,7 +6,7 @@ import math
 from collections.abc import Mapping
 from functools import cache
 
-from .model.metrics import METRICS, TYRE_METRICS
+from .model.metrics import FLAGS, METRICS, TYRE_METRICS
 from .params import Design
 from .units import convert
 
@@ -57,12 +57,31 @@ def metrics_report(result: Mapping[str, float], speed: float, lateral_accelerati
                 f"note: the inner {axle} wheel has lifted (section 4 load {result[f'inner_wheel_load_{axle}']:.4g} N): "
                 "its tyre makes no force and the outer tyre carries the axle"
             )
+    if result.get("above_critical_speed"):
+        text.append(
+            f"note: above the critical speed of {convert(result['critical_speed'], 'm/s', 'km/h'):.4g} km/h: the "
+            "steady state is unstable, and yaw_rate_gain is that of an unstable equilibrium"
+        )
     if not result.get("oscillatory_yaw_mode", 1.0):
         text.append(
             "note: no oscillatory yaw mode at this speed (P'^2 = "
             f"{result['natural_frequency_squared']:.4g} 1/s^2 <= 0): natural frequency and damping are undefined"
         )
+    for flag, meaning in FLAGS.items():
+        if flag not in _NOTED and result.get(flag, 1.0) == 0.0:
+            text.append(f"note: {flag} = 0 ({meaning})")
     return "\n".join(text)
+
+
+#: Flags whose 0 needs no note (or has its own, above).
+_NOTED = {
+    "understeering",
+    "oversteering",
+    "above_critical_speed",
+    "oscillatory_yaw_mode",
+    "wheel_lift_front",
+    "wheel_lift_rear",
+}
 
 
 def design_rows(design: Design) -> list[tuple[str, str, str, str]]:

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import TransientError
+from .errors import InputError, TransientError
 from .model import geometry, handling, three_dof
 from .model.metrics import (
     MODE_METRICS,
@@ -168,11 +168,18 @@ def _expm(M: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Response:
-    """Outputs per unit road-wheel steer [output unit per rad] on a time or frequency axis."""
+    """Outputs per unit road-wheel steer [output unit per rad] on a time or frequency axis.
+
+    ``steady`` is the equilibrium -C A^-1 B + D; the response settles there only when ``stable``
+    (every eigenvalue of A in the left half-plane). For an unstable car (e.g. above its critical
+    speed) the step response diverges from it and a frequency response is that of an unstable
+    system (it describes no steady oscillation).
+    """
 
     axis: np.ndarray
     outputs: dict[str, np.ndarray]
     steady: dict[str, float]
+    stable: bool
 
 
 def _system(vehicle, design, speed, model: str) -> StateSpace:
@@ -180,7 +187,7 @@ def _system(vehicle, design, speed, model: str) -> StateSpace:
         return state_space(vehicle, design, speed)
     if model == "2dof":
         return equivalent_two_dof(vehicle, design, speed)
-    raise ValueError(f"model = {model!r}: expected '3dof' or '2dof'")
+    raise InputError(f"model = {model!r}: expected '3dof' or '2dof'")
 
 
 def step_response(vehicle: Vehicle, design: Design, speed: object, times, model: str = "3dof") -> Response:
@@ -207,7 +214,7 @@ def step_response(vehicle: Vehicle, design: Design, speed: object, times, model:
     times = np.asarray(times, dtype=float)
     states = np.array([_expm(augmented * t)[:n, n] for t in times.ravel()])
     y = states @ ss.C.T + ss.D.ravel()
-    return Response(times, {name: y[:, i] for i, name in enumerate(ss.outputs)}, ss.steady_state())
+    return Response(times, {name: y[:, i] for i, name in enumerate(ss.outputs)}, ss.steady_state(), _stable(ss))
 
 
 def frequency_response(vehicle: Vehicle, design: Design, speed: object, frequencies, model: str = "3dof") -> Response:
@@ -228,7 +235,11 @@ def frequency_response(vehicle: Vehicle, design: Design, speed: object, frequenc
     f = np.asarray(frequencies, dtype=float)
     eye = np.eye(ss.A.shape[0])
     g = np.array([(ss.C @ np.linalg.solve(2j * math.pi * x * eye - ss.A, ss.B) + ss.D).ravel() for x in f.ravel()])
-    return Response(f, {name: g[:, i] for i, name in enumerate(ss.outputs)}, ss.steady_state())
+    return Response(f, {name: g[:, i] for i, name in enumerate(ss.outputs)}, ss.steady_state(), _stable(ss))
+
+
+def _stable(ss: StateSpace) -> bool:
+    return bool(np.all(np.linalg.eigvals(ss.A).real < 0))
 
 
 @dataclass(frozen=True)
