@@ -6,6 +6,9 @@ CLI can print it as it is (exit status 2) and a script can show it to a user unc
 
 from __future__ import annotations
 
+import difflib
+from collections.abc import Iterable
+
 
 class RolldesignError(Exception):
     """Base class of every error rolldesign raises on purpose."""
@@ -33,3 +36,25 @@ class LimitExceededError(RolldesignError, ValueError):
 
 class ConvergenceError(RolldesignError, RuntimeError):
     """A numerical solve of the nonlinear steady state did not converge (reported, never a silent NaN)."""
+
+
+def suggest(name: object, valid: Iterable[str]) -> str:
+    """' (did you mean 'x'?)' for the valid name nearest to ``name``, or a list of the valid names.
+
+    Parameters
+    ----------
+    name
+        What the user wrote (any value; compared as its string form).
+    valid
+        The names that would have been accepted.
+    """
+    valid = sorted(valid)
+    close = difflib.get_close_matches(str(name), valid, n=1, cutoff=0.6)
+    if close:
+        return f" (did you mean {close[0]!r}?)"
+    return f" (valid: {', '.join(valid)})"
+
+
+def one_line(text: object) -> str:
+    """``text`` with every run of whitespace (newlines included) collapsed to one space."""
+    return " ".join(str(text).split())

@@ -3,28 +3,20 @@
 from __future__ import annotations
 
 import dataclasses
-import difflib
+import os
+import re
 import tomllib
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any, TypeVar
 
-from .errors import InputError
+from .errors import InputError, suggest
 from .params import Design, Tyre, TyreModel, Vehicle, checked_value
 
 T = TypeVar("T", Vehicle, Design)
 
 #: Top-level tables a rolldesign file may hold; a study adds its own to this set.
 KNOWN_TABLES = {"car", "vehicle", "design", "tyre", "variables", "target", "constraint", "objective"}
-
-
-def suggest(name: str, valid: Iterable[str]) -> str:
-    """' (did you mean 'x'?)' for the nearest valid name, or a list of the valid names."""
-    valid = sorted(valid)
-    close = difflib.get_close_matches(name, valid, n=1, cutoff=0.6)
-    if close:
-        return f" (did you mean {close[0]!r}?)"
-    return f" (valid: {', '.join(valid)})"
 
 
 def check_keys(table: Mapping[str, Any], valid: Iterable[str], where: str) -> None:
@@ -86,18 +78,59 @@ def build_tyres(table: Any) -> TyreModel:
     return TyreModel(**axles)
 
 
+_TOML_POSITION = re.compile(r"\s*\(at line (\d+), column (\d+)\)\s*$")
+_TOML_AT_END = re.compile(r"\s*\(at end of document\)\s*$")
+
+
+def _toml_error(path: Path, text: str, exc: tomllib.TOMLDecodeError) -> InputError:
+    """``file:line:column: not valid TOML: <what tomllib says>`` (the position moved to the front)."""
+    message = str(exc)
+    position = _TOML_POSITION.search(message)
+    if position:
+        line, column = position.groups()
+        message = message[: position.start()]
+    else:
+        at_end = _TOML_AT_END.search(message)
+        if at_end:
+            message = message[: at_end.start()] + " at the end of the file"
+        line, column = str(max(text.count("\n") + (not text.endswith("\n")), 1)), None
+    where = f"{path}:{line}" + (f":{column}" if column else "")
+    return InputError(f"{where}: not valid TOML: {' '.join(message.split())}")
+
+
 def read_toml(path: str | Path) -> dict[str, Any]:
-    """Parse a TOML file; a missing file or bad syntax is an `InputError` naming the file."""
+    """Parse a TOML file.
+
+    Raises
+    ------
+    InputError
+        One line naming the file: missing file, a folder, unreadable, not UTF-8, empty, or a syntax
+        error (``file:line:column: not valid TOML: ...``).
+    """
+    if isinstance(path, bool) or not isinstance(path, (str, os.PathLike)):
+        raise InputError(f"path = {path!r}: expected the path of a TOML file (a string)")
     path = Path(path)
     try:
-        with path.open("rb") as handle:
-            data = tomllib.load(handle)
+        raw = path.read_bytes()
     except FileNotFoundError:
         raise InputError(f"{path}: no such file") from None
     except IsADirectoryError:
         raise InputError(f"{path}: is a directory, expected a TOML file") from None
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read the file ({exc.strerror or exc})") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw[: exc.start].count(b"\n") + 1
+        raise InputError(
+            f"{path}:{line}: byte 0x{raw[exc.start]:02x} is not UTF-8 text: expected a TOML file (UTF-8)"
+        ) from None
+    try:
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{path}: not valid TOML ({exc})") from None
+        raise _toml_error(path, text, exc) from None
+    if not data:
+        raise InputError(f"{path}: the file is empty: expected [vehicle] and [design] tables (or car = ...)")
     check_keys(data, KNOWN_TABLES, str(path))
     return data
 
@@ -161,4 +194,5 @@ def load(path: str | Path) -> tuple[Vehicle, Design]:
     InputError
         Missing file or table, unknown key (with the nearest valid key), wrong unit, impossible value.
     """
-    return car_of(read_toml(path), str(path), Path(path).parent)
+    data = read_toml(path)  # checks that path is one
+    return car_of(data, str(path), Path(path).parent)

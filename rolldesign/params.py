@@ -13,8 +13,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-from .errors import InputError
-from .units import to_si
+from .errors import InputError, suggest
+from .units import shown, to_si
 
 _Check = tuple[Callable[[float], bool], str]
 
@@ -32,6 +32,11 @@ def _quantity_fields(cls: type) -> tuple[dataclasses.Field, ...]:
     return tuple(f for f in dataclasses.fields(cls) if "unit" in f.metadata)
 
 
+def _required(cls: type, name: str) -> bool:
+    f = next(f for f in dataclasses.fields(cls) if f.name == name)
+    return f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+
+
 def checked_value(cls: type, name: str, value: object, where: str) -> float:
     """``value`` of field ``name`` of ``cls`` as an SI float, checked; errors name ``where``.
 
@@ -44,13 +49,29 @@ def checked_value(cls: type, name: str, value: object, where: str) -> float:
     number = to_si(value, metadata["unit"], where)
     ok, expected = metadata["check"]
     if not ok(number):
-        raise InputError(f"{where} = {number:g}: {expected}")
+        raise InputError(f"{where} = {shown(value, number)}: {expected}")
     return number
 
 
 @dataclass(frozen=True)
 class _Validated:
     """Convert every numeric field to an SI float and check its admissible range."""
+
+    def __new__(cls, *args: Any, **kwargs: Any):
+        # Unknown and missing fields as one-line InputErrors (with the nearest valid name) instead of
+        # the TypeError of the generated __init__. pickle and copy call __new__ without arguments.
+        if args or kwargs:
+            section = cls.__name__.lower()
+            names = [f.name for f in dataclasses.fields(cls)]
+            for key in kwargs:
+                if key not in names:
+                    raise InputError(f"{section}: unknown field {key!r}{suggest(key, names)}")
+            given = set(names[: len(args)]) | set(kwargs)
+            missing = [n for n in names if n not in given and _required(cls, n)]
+            if missing and len(args) <= len(names):
+                info = cls.field_info(missing[0]) if missing[0] in cls.field_names() else {"description": ""}
+                raise InputError(f"{section}: missing field {missing[0]!r} ({info['description']})")
+        return super().__new__(cls)
 
     def __post_init__(self) -> None:
         section = type(self).__name__.lower()
@@ -63,7 +84,11 @@ class _Validated:
         pass
 
     def replace(self, **changes: Any):
-        """A copy with some fields changed (validated again)."""
+        """A copy with some fields changed (validated again; an unknown field is an `InputError`)."""
+        names = [f.name for f in dataclasses.fields(self)]
+        for key in changes:
+            if key not in names:
+                raise InputError(f"{type(self).__name__.lower()}: unknown field {key!r}{suggest(key, names)}")
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict[str, float]:

@@ -10,6 +10,7 @@ Two conventions differ from pint's defaults, because they are what a chassis eng
 from __future__ import annotations
 
 import math
+import numbers
 import re
 from functools import lru_cache
 
@@ -43,7 +44,8 @@ def to_si(value: object, unit: str, field: str) -> float:
     Parameters
     ----------
     value
-        A finite int/float in SI, or a string such as ``"65 kN*m/rad"``.
+        A finite real number in SI (int, float or a NumPy scalar; not a bool), or a string such as
+        ``"65 kN*m/rad"``.
     unit
         The SI unit the result is expressed in, as a pint expression (``"N*m/rad"``).
     field
@@ -54,7 +56,7 @@ def to_si(value: object, unit: str, field: str) -> float:
     InputError
         For booleans, non-numbers, unparsable strings, wrong dimensions and NaN/inf.
     """
-    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+    if isinstance(value, bool) or not isinstance(value, (numbers.Real, str)) or type(value).__name__ == "bool_":
         raise InputError(f"{field} = {value!r}: expected a number (SI, {unit}) or a unit string")
     if isinstance(value, str):
         try:
@@ -65,11 +67,25 @@ def to_si(value: object, unit: str, field: str) -> float:
             number = float(quantity.to(unit).magnitude)
         except pint.DimensionalityError:
             raise InputError(f"{field} = {value!r}: wrong unit, expected {_describe(unit)} such as {unit!r}") from None
+        except (TypeError, ValueError, OverflowError):  # e.g. a complex magnitude
+            raise InputError(f"{field} = {value!r}: expected a finite real number with a unit") from None
     else:
-        number = float(value)
+        try:
+            number = float(value)
+        except OverflowError:  # an int beyond the float range
+            number = math.inf
     if not math.isfinite(number):
-        raise InputError(f"{field} = {value!r}: expected a finite number")
+        raise InputError(f"{field} = {shown(value, number)}: expected a finite number")
     return number
+
+
+def shown(value: object, number: float) -> str:
+    """How an error message shows a value: a string as the user wrote it, a number as ``%g``."""
+    if isinstance(value, str):
+        return repr(value)
+    if isinstance(value, numbers.Integral) and not math.isfinite(number):
+        return "<an integer beyond the float range>"
+    return f"{number:g}"
 
 
 def convert(value: float, from_unit: str, to_unit: str) -> float:

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..errors import RolldesignError
+from ..errors import InputError, RolldesignError
 from ..model.metrics import evaluate, tyre_kind, tyre_values
 from ..model.symbols import design_values, vehicle_values
 from ..params import Design, Vehicle
@@ -141,6 +141,15 @@ def scaled(study: Study, result: Result) -> np.ndarray:
 
 
 def latin_hypercube(n_points: int, dims: int, seed: int | None) -> np.ndarray:
+    """``n_points`` Latin-hypercube points in [0, 1]^dims, reproducible for a given ``seed``.
+
+    Raises
+    ------
+    InputError
+        A seed that is not None or a whole number >= 0.
+    """
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0):
+        raise InputError(f"seed = {seed!r}: expected a whole number >= 0 (or None)")
     rng = np.random.default_rng(seed)
     cells = np.array([rng.permutation(n_points) for _ in range(dims)]).T
     return (cells + rng.random((n_points, dims))) / n_points

@@ -62,8 +62,10 @@ def optimize(
     Result
         ``success`` only when IPOPT converged and every constraint holds on re-evaluation.
     """
-    if starts < 1:
-        raise InputError(f"starts = {starts}: expected at least 1")
+    if not isinstance(study, Study):
+        raise InputError(f"study: expected a Study, got {type(study).__name__}")
+    if isinstance(starts, bool) or not isinstance(starts, (int, np.integer)) or starts < 1:
+        raise InputError(f"starts = {starts!r}: expected a whole number >= 1")
     problem = problem_for(structure_of(study))
     numbers = numbers_of(study, problem)
     points = [numbers.start if initial is None else scaled(study, initial)]

@@ -12,11 +12,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..errors import InputError
-from ..files import car_of, check_keys, read_toml, suggest
+from ..errors import InputError, suggest
+from ..files import car_of, check_keys, read_toml
 from ..model.metrics import METRICS, TYRE_METRICS, metric_info, registry, tyre_kind
 from ..params import Design, Vehicle, car_field_info
-from ..units import to_si
+from ..units import shown, to_si
 
 #: Every metric name of every tyre model kind (a study checks its car's kind in `Study`).
 KNOWN_METRICS = {**METRICS, **TYRE_METRICS}
@@ -49,7 +49,7 @@ def baseline_value(name: str, vehicle: Vehicle, design: Design) -> float:
 def _finite_positive_weight(value: object, where: str) -> float:
     weight = to_si(value, "", where)
     if weight < 0:
-        raise InputError(f"{where} = {weight:g}: expected a weight >= 0")
+        raise InputError(f"{where} = {shown(value, weight)}: expected a weight >= 0")
     return weight
 
 
@@ -62,13 +62,16 @@ class Variable:
     upper: float
 
     def __post_init__(self) -> None:
-        if self.name not in variable_names():
+        if not isinstance(self.name, str) or self.name not in variable_names():
             raise InputError(f"variables: {self.name!r} is not a design quantity{suggest(self.name, variable_names())}")
         unit = variable_units(self.name)[0]
         lower = to_si(self.lower, unit, f"variables.{self.name}[0]")
         upper = to_si(self.upper, unit, f"variables.{self.name}[1]")
         if not lower < upper:
-            raise InputError(f"variables.{self.name} = [{lower:g}, {upper:g}]: expected lower < upper")
+            raise InputError(
+                f"variables.{self.name} = [{shown(self.lower, lower)}, {shown(self.upper, upper)}]: "
+                "expected lower < upper"
+            )
         admissible = {
             "roll_stiffness_split": (0.0, 1.0),
             "roll_stiffness_total": (0.0, math.inf),
@@ -109,6 +112,8 @@ class OperatingPoint:
 
 
 def _metric_and_point(metric: str, speed: object, lateral_acceleration: object, where: str) -> OperatingPoint:
+    if not isinstance(metric, str):
+        raise InputError(f"{where}: metric = {metric!r}: expected a metric name (a string)")
     if metric not in KNOWN_METRICS:
         raise InputError(f"{where}: unknown metric {metric!r}{suggest(str(metric), KNOWN_METRICS)}")
     # what a metric needs is its linear definition's (a_y = 0 is a meaningful default for the
@@ -116,7 +121,7 @@ def _metric_and_point(metric: str, speed: object, lateral_acceleration: object, 
     info = METRICS.get(metric) or TYRE_METRICS[metric]
     point_speed = None if speed is None else to_si(speed, "m/s", f"{where}.speed")
     if point_speed is not None and point_speed <= 0:
-        raise InputError(f"{where}.speed = {point_speed:g}: expected a forward speed > 0")
+        raise InputError(f"{where}.speed = {shown(speed, point_speed)}: expected a forward speed > 0")
     a_y = (
         None if lateral_acceleration is None else to_si(lateral_acceleration, "m/s**2", f"{where}.lateral_acceleration")
     )
@@ -185,7 +190,9 @@ class Constraint(_ReadAtPoint):
         if self.min is None and self.max is None:
             raise InputError(f"{self.where} ({self.metric}): give min, max or both")
         if self.min is not None and self.max is not None and self.min > self.max:
-            raise InputError(f"{self.where} ({self.metric}): min = {self.min:g} > max = {self.max:g}")
+            raise InputError(
+                f"{self.where} ({self.metric}): min = {self.min:g} > max = {self.max:g} (SI): expected min <= max"
+            )
 
 
 @dataclass(frozen=True)
@@ -227,9 +234,19 @@ class Study:
     name: str = "study"
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "variables", tuple(self.variables))
-        object.__setattr__(self, "targets", tuple(self.targets))
-        object.__setattr__(self, "constraints", tuple(self.constraints))
+        for name, cls in (("vehicle", Vehicle), ("design", Design), ("objective", Objective)):
+            if not isinstance(getattr(self, name), cls):
+                got = type(getattr(self, name)).__name__
+                raise InputError(f"study.{name}: expected {'an' if name == 'objective' else 'a'} {cls.__name__}, got {got}")
+        for name, cls in (("variables", Variable), ("targets", Target), ("constraints", Constraint)):
+            items = getattr(self, name)
+            if isinstance(items, (str, Mapping)) or not hasattr(items, "__iter__"):
+                raise InputError(f"study.{name}: expected a sequence of {cls.__name__}, got {type(items).__name__}")
+            items = tuple(items)
+            wrong = next((item for item in items if not isinstance(item, cls)), None)
+            if wrong is not None:
+                raise InputError(f"study.{name}: expected {cls.__name__} items, got {type(wrong).__name__} {wrong!r}")
+            object.__setattr__(self, name, items)
         names = [v.name for v in self.variables]
         if not names:
             raise InputError("variables: the study varies nothing; list at least one design quantity")
@@ -339,6 +356,6 @@ def load_study(path: str | Path) -> Study:
         Unknown metric or variable (with the nearest valid name), lower > upper, a speed-dependent
         metric without speed, wrong units, impossible values.
     """
+    data = read_toml(path)  # checks that path is one
     path = Path(path)
-    data = read_toml(path)
     return study_from_dict(data, str(path), path.parent)
