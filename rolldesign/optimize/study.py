@@ -236,8 +236,9 @@ class Study:
     def __post_init__(self) -> None:
         for name, cls in (("vehicle", Vehicle), ("design", Design), ("objective", Objective)):
             if not isinstance(getattr(self, name), cls):
+                article = "an" if name == "objective" else "a"
                 got = type(getattr(self, name)).__name__
-                raise InputError(f"study.{name}: expected {'an' if name == 'objective' else 'a'} {cls.__name__}, got {got}")
+                raise InputError(f"study.{name}: expected {article} {cls.__name__}, got {got}")
         for name, cls in (("variables", Variable), ("targets", Target), ("constraints", Constraint)):
             items = getattr(self, name)
             if isinstance(items, (str, Mapping)) or not hasattr(items, "__iter__"):
