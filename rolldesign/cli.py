@@ -1,4 +1,9 @@
-"""The ``rolldesign`` command line: bad input exits 2 with one line on stderr, never a traceback."""
+"""The ``rolldesign`` command line.
+
+Exit status: 0 success; 1 a study not solved (infeasible or IPOPT not converged: the report is still
+printed) or an internal error; 2 bad input; 130 interrupted (Ctrl-C). Every error is one line on
+stderr, never a traceback, unless ``--debug`` is given (``rolldesign --debug evaluate ...``).
+"""
 
 from __future__ import annotations
 
@@ -9,7 +14,7 @@ import sys
 from collections.abc import Sequence
 
 from .diagram import DEFAULT_POINTS, handling_diagram
-from .errors import RolldesignError
+from .errors import InputError, RolldesignError, one_line
 from .files import load
 from .model.metrics import evaluate, operating_point
 from .output import output_folder, save_figure, write_json
@@ -115,6 +120,10 @@ def _cmd_handling(args: argparse.Namespace) -> int:
         diagram = handling_diagram(vehicle, design, speed, points=args.points)
     else:
         _, top = operating_point(speed, args.max_lateral_acceleration)
+        if top <= 0:
+            raise InputError(
+                f"--max-lateral-acceleration = {args.max_lateral_acceleration!r}: expected a lateral acceleration > 0"
+            )
         diagram = handling_diagram(vehicle, design, speed, [top * i / (args.points - 1) for i in range(args.points)])
     written = diagram.save(args.out)
     g = lambda a: convert(a, "m/s**2", "g")
@@ -138,6 +147,10 @@ def _cmd_handling(args: argparse.Namespace) -> int:
     return 0
 
 
+#: Most a_y values a handling diagram may have (each is a steady-state solve).
+MAX_POINTS = 100_000
+
+
 def _points(text: str) -> int:
     try:
         value = int(text)
@@ -145,6 +158,8 @@ def _points(text: str) -> int:
         raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
     if value < 2:
         raise argparse.ArgumentTypeError(f"expected at least 2, got {value}")
+    if value > MAX_POINTS:
+        raise argparse.ArgumentTypeError(f"expected at most {MAX_POINTS}, got {value}")
     return value
 
 
@@ -154,6 +169,16 @@ def _quantity(text: str) -> float | str:
         return float(text)
     except ValueError:
         return text
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"{value} must be at least 0")
+    return value
 
 
 def _positive_int(text: str) -> int:
@@ -167,10 +192,18 @@ def _positive_int(text: str) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="rolldesign", description="Design a car's roll behaviour (Abe ch. 6 model).")
+    parser = _Parser(
+        prog="rolldesign",
+        description="Design a car's roll behaviour (Abe ch. 6 model).",
+        epilog="exit status: 0 success, 1 study not solved or internal error, 2 bad input, 130 interrupted",
+    )
+    parser.add_argument("--debug", action="store_true", help="show the traceback of any error (for bug reports)")
+    # `--debug` is also accepted after the command; SUPPRESS keeps the global value when it is not given there
+    debug = argparse.ArgumentParser(add_help=False)
+    debug.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    ev = commands.add_parser("evaluate", help="print every metric of a car at a speed")
+    ev = commands.add_parser("evaluate", parents=[debug], help="print every metric of a car at a speed")
     ev.add_argument("file", help="TOML file with [vehicle] and [design]")
     ev.add_argument("--speed", required=True, type=_quantity, help="forward speed: m/s or a unit string ('100 km/h')")
     ev.add_argument(
@@ -182,17 +215,21 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--json", action="store_true", help="one JSON object of SI values instead of the table")
     ev.set_defaults(run=_cmd_evaluate)
 
-    op = commands.add_parser("optimize", help="solve a design study with IPOPT (default: the bundled study)")
+    op = commands.add_parser(
+        "optimize", parents=[debug], help="solve a design study with IPOPT (default: the bundled study)"
+    )
     op.add_argument("study", nargs="?", help="study TOML file (default: the bundled passenger-car study)")
     op.add_argument("--json", action="store_true", help="print one JSON object (SI) instead of the report")
     op.add_argument("--out", metavar="DIR", help="write result.json and figures to DIR")
     op.add_argument("--verbose", action="store_true", help="show IPOPT's iteration log")
     op.add_argument("--starts", type=_positive_int, default=1, help="number of starting points (multi-start)")
-    op.add_argument("--seed", type=int, default=0, help="seed of the multi-start points")
+    op.add_argument("--seed", type=_seed, default=0, help="seed of the multi-start points (a whole number >= 0)")
     op.add_argument("--workers", type=_positive_int, default=1, help="processes for the starts (many starts only)")
     op.set_defaults(run=_cmd_optimize)
 
-    se = commands.add_parser("sensitivity", help="rank what each metric is most sensitive to (exact derivatives)")
+    se = commands.add_parser(
+        "sensitivity", parents=[debug], help="rank what each metric is most sensitive to (exact derivatives)"
+    )
     se.add_argument("file", help="TOML file with [vehicle] and [design]")
     se.add_argument("--speed", required=True, type=_quantity, help="forward speed: m/s or a unit string")
     se.add_argument("--lateral-acceleration", default=0.0, type=_quantity, help="m/s^2 or a unit string; default 0")
@@ -202,13 +239,17 @@ def build_parser() -> argparse.ArgumentParser:
     se.add_argument("--out", metavar="DIR", help="write sensitivity.json and sensitivity.png to DIR")
     se.set_defaults(run=_cmd_sensitivity)
 
-    resp = commands.add_parser("response", help="3-DOF transient response: modes, step steer, bandwidth, figures")
+    resp = commands.add_parser(
+        "response", parents=[debug], help="3-DOF transient response: modes, step steer, bandwidth, figures"
+    )
     resp.add_argument("file", help="TOML file with [vehicle] and [design]")
     resp.add_argument("--speed", required=True, type=_quantity, help="forward speed: m/s or a unit string ('100 km/h')")
     resp.add_argument("--out", default=None, help="directory for step/Bode/root-locus/modes PNGs and response.json")
     resp.set_defaults(run=_cmd_response)
 
-    hd = commands.add_parser("handling", help="steady-state handling diagram (delta - l/R against a_y) up to the limit")
+    hd = commands.add_parser(
+        "handling", parents=[debug], help="steady-state handling diagram (delta - l/R against a_y) up to the limit"
+    )
     hd.add_argument("file", help="TOML file with [vehicle], [design] and optionally [tyre]")
     hd.add_argument("--speed", required=True, type=_quantity, help="forward speed: m/s or a unit string ('100 km/h')")
     hd.add_argument("--out", required=True, help="directory for handling.png, handling.csv and handling.json")
@@ -226,15 +267,41 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    """Run the ``rolldesign`` command; returns the exit status (see the module docstring).
+
+    Parameters
+    ----------
+    argv
+        The arguments after the program name (default: ``sys.argv[1:]``).
+    """
+    try:
+        args = build_parser().parse_args(argv)
+    except SystemExit as exc:  # argparse: --help (0) or a usage error (2, one line already printed)
+        return exc.code if isinstance(exc.code, int) else 2
+    name = f"rolldesign {args.command}"
     try:
         return args.run(args)
     except RolldesignError as exc:
-        print(f"rolldesign {args.command}: error: {exc}", file=sys.stderr)
+        if args.debug:
+            raise
+        print(f"{name}: error: {one_line(exc)}", file=sys.stderr)
         return 2
     except BrokenPipeError:  # output piped into e.g. `head`: stop quietly
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
+    except KeyboardInterrupt:
+        if args.debug:
+            raise
+        print(f"{name}: interrupted", file=sys.stderr)  # outputs are written whole or not at all
+        return 130
+    except Exception as exc:  # a bug: say so in one line and how to see more
+        if args.debug:
+            raise
+        print(
+            f"{name}: internal error: {type(exc).__name__}: {one_line(exc)} (run with --debug for the traceback)",
+            file=sys.stderr,
+        )
+        return 1
 
 
 if __name__ == "__main__":

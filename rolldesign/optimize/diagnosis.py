@@ -11,7 +11,7 @@ from ..errors import RolldesignError
 from ..model.metrics import metric_info
 from ..params import Design, Vehicle
 from ..units import convert
-from .numbers import CONSTRAINT_TOLERANCE, Numbers, Solve, baseline_read, decode, snap
+from .numbers import CONSTRAINT_TOLERANCE, Numbers, Solve, baseline_read, decode, deferred_interrupt, snap
 from .problem import Problem
 from .result import ConstraintResult, RequirementSensitivity, TargetResult
 from .study import OperatingPoint, Study
@@ -108,14 +108,15 @@ def elastic_design(problem: Problem, numbers: Numbers, z0: np.ndarray) -> np.nda
     nc = problem.n_constraints
     solver = problem.elastic_solver
     x0 = np.concatenate([z0, np.zeros(2 * nc)])
-    out = solver(
-        x0=x0,
-        p=numbers.p,
-        lbx=[0.0] * len(x0),
-        ubx=[1.0] * len(z0) + [math.inf] * 2 * nc,
-        lbg=numbers.lbg,
-        ubg=numbers.ubg,
-    )
+    with deferred_interrupt():
+        out = solver(
+            x0=x0,
+            p=numbers.p,
+            lbx=[0.0] * len(x0),
+            ubx=[1.0] * len(z0) + [math.inf] * 2 * nc,
+            lbg=numbers.lbg,
+            ubg=numbers.ubg,
+        )
     if not solver.stats()["success"]:
         return None
     z = np.asarray(out["x"]).ravel()[: len(z0)]

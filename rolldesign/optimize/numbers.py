@@ -7,7 +7,11 @@ numbers (car, bounds, targets, operating points), in microseconds.
 from __future__ import annotations
 
 import math
+import signal
+import threading
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import TYPE_CHECKING
@@ -173,10 +177,35 @@ def snap(z: np.ndarray) -> np.ndarray:
     return np.where(z < BOUND_SNAP, 0.0, np.where(z > 1 - BOUND_SNAP, 1.0, z))
 
 
+@contextmanager
+def deferred_interrupt() -> Iterator[None]:
+    """Hold Ctrl-C (SIGINT) during one IPOPT solve and raise `KeyboardInterrupt` right after it.
+
+    CasADi turns a `KeyboardInterrupt` inside IPOPT into a failed solve ("NonIpopt_Exception_Thrown",
+    with a warning on stderr), so a multi-start would carry on with the next start and Ctrl-C would
+    never stop it. A solve takes milliseconds; the interrupt is honoured when it returns. Outside the
+    main thread, or when SIGINT is not Python's default handler, nothing changes.
+    """
+    if threading.current_thread() is not threading.main_thread() or (
+        signal.getsignal(signal.SIGINT) is not signal.default_int_handler
+    ):
+        yield
+        return
+    received: list[int] = []
+    signal.signal(signal.SIGINT, lambda signum, frame: received.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    if received:
+        raise KeyboardInterrupt
+
+
 def run_ipopt(problem: Problem, numbers: Numbers, z0: np.ndarray, verbose: bool) -> Solve:
     solver = problem.verbose_solver if verbose else problem.solver
     tic = time.perf_counter()
-    out = solver(x0=z0, p=numbers.p, lbx=0.0, ubx=1.0, lbg=numbers.lbg, ubg=numbers.ubg)
+    with deferred_interrupt():
+        out = solver(x0=z0, p=numbers.p, lbx=0.0, ubx=1.0, lbg=numbers.lbg, ubg=numbers.ubg)
     elapsed = time.perf_counter() - tic
     stats = solver.stats()
     z = np.asarray(out["x"]).ravel()
