@@ -47,7 +47,7 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
     study = load_study(path)
     folder = output_folder(args.out) if args.out else None
     result = optimize(study, starts=args.starts, seed=args.seed, verbose=args.verbose, workers=args.workers)
-    data = result.to_dict()
+    data = result.to_dict(timing=False)  # byte-identical output for the same study
     if folder is not None:
         from .optimize.figures import design_change_figure
 

@@ -10,6 +10,9 @@ from ..params import Design, Vehicle
 from ..report import display_factor, display_value, format_number, format_table
 from .study import OperatingPoint, variable_units
 
+#: IPOPT return statuses of a converged solve (any other status leaves the last iterate).
+CONVERGED_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+
 
 def _shown(metric: str, value: float | None) -> str:
     if value is None:
@@ -139,11 +142,31 @@ class Result:
         speed = point.speed if point.speed is not None else self.metrics_point.speed
         return evaluate(self.vehicle, self.design, speed, point.lateral_acceleration or 0.0)[metric]
 
-    def to_dict(self) -> dict:
-        """JSON-ready dictionary (SI values; NaN/inf become None)."""
-        return {
+    @property
+    def design_status(self) -> str:
+        """What ``design`` is: "optimal", or why it is not (the last iterate, the least-violation design...)."""
+        if self.success:
+            return "optimal"
+        if self.conflicts:
+            return "not optimal: the least-violation design (the constraints conflict)"
+        if self.status not in CONVERGED_STATUSES:
+            return f"not optimal: IPOPT's last iterate (IPOPT stopped: {self.status})"
+        return "not optimal: a constraint fails at IPOPT's answer"
+
+    def to_dict(self, timing: bool = True) -> dict:
+        """JSON-ready dictionary (SI values; NaN/inf become None).
+
+        Parameters
+        ----------
+        timing
+            Include ``solve_time`` (wall-clock seconds). Without it the dictionary depends only on
+            the study, so the same study gives byte-identical JSON (the command line leaves it out).
+        """
+        data = {
             "success": self.success,
+            "optimal": self.success,
             "status": self.status,
+            "design_status": self.design_status,
             "message": self.message,
             "design": self.design.to_dict(),
             "baseline_design": self.baseline.to_dict(),
@@ -173,10 +196,13 @@ class Result:
             "starts": self.starts,
             "starts_reached": self.starts_reached,
         }
+        if not timing:
+            del data["solve_time"]
+        return data
 
     def report(self) -> str:
         """A readable report in display units: outcome, targets, constraints, design before -> after."""
-        head = "SOLVED: all constraints hold" if self.success else "NOT SOLVED"
+        head = "SOLVED: all constraints hold" if self.success else "NOT SOLVED: the design below is NOT OPTIMAL"
         if self.success and any(note.startswith("targets not reached") for note in self.notes):
             head += "; the targets are not all reached (see the notes)"
         lines = [
@@ -230,7 +256,8 @@ class Result:
             before = display_value(self.variable_value(name, "before"), unit, display)
             after = display_value(self.variable_value(name), unit, display)
             rows.append((name, format_number(before), format_number(after), display))
-        lines += ["", "Design", format_table(rows, ("variable", "before", "after", "unit"))]
+        title = "Design" if self.success else f"Design (NOT OPTIMAL{self.design_status.removeprefix('not optimal')})"
+        lines += ["", title, format_table(rows, ("variable", "before", "after", "unit"))]
         if self.target_gradients:
             rows = []
             for i, name, value in self.target_gradients:

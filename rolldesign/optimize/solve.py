@@ -129,8 +129,11 @@ def _result(
     iterations: int,
     solve_time: float,
 ) -> Result:
-    z, lam_g = run.z, run.lam_g
-    elastic = diagnosis.elastic_design(problem, numbers, z) if not feasible and study.constraints else None
+    z, lam_g = run.z, run.lam_g if run.converged else np.zeros_like(run.lam_g)  # no multipliers without an optimum
+    # the least-violation design only where the constraints fail at IPOPT's answer (not merely where
+    # IPOPT stopped early at a design that meets them: that is reported as the last iterate)
+    iterate_feasible = feasible or diagnosis.feasible(study, problem, numbers, z)
+    elastic = diagnosis.elastic_design(problem, numbers, z) if not iterate_feasible and study.constraints else None
     if elastic is not None:
         z, lam_g = elastic, np.zeros_like(lam_g)
     vehicle, design = decode(study, problem, z, numbers)
@@ -161,13 +164,23 @@ def _result(
         message = ""
     elif conflicts and elastic is not None:
         message = diagnosis.conflict_message(study, constraints, conflicts, z)
+    elif not run.converged and iterate_feasible:
+        message = (
+            f"IPOPT did not converge ({run.status}): the design shown is its last iterate, which meets every "
+            "constraint but is NOT an optimum"
+        )
+    elif elastic is not None:
+        message = (
+            f"IPOPT: {run.status}; the design shown meets every constraint (found by the least-violation "
+            "problem) but is NOT an optimum"
+        )
     elif not feasible and study.constraints:
         message = (
             f"IPOPT: {run.status}; not even the least-violation problem solves within the model's validity "
             f"guards ({'; '.join(dict.fromkeys(problem.guard_labels))}): the design shown is not feasible"
         )
     elif not run.converged:
-        message = f"IPOPT did not converge ({run.status}): the design shown is the last iterate, not an optimum"
+        message = f"IPOPT did not converge ({run.status}): the design shown is its last iterate, NOT an optimum"
     else:
         message = "IPOPT converged but a constraint fails on re-evaluation: the design is not feasible"
     notes = diagnosis.target_notes(study, problem, numbers, z, targets)
