@@ -106,9 +106,9 @@ def at_label(point: OperatingPoint) -> str:
 def elastic_design(problem: Problem, numbers: Numbers, z0: np.ndarray) -> np.ndarray | None:
     """The design of least total (scaled) constraint violation; None if even that fails."""
     nc = problem.n_constraints
-    solver = problem.elastic_solver
     x0 = np.concatenate([z0, np.zeros(2 * nc)])
     with deferred_interrupt():
+        solver = problem.elastic_solver
         out = solver(
             x0=x0,
             p=numbers.p,

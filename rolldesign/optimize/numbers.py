@@ -202,9 +202,9 @@ def deferred_interrupt() -> Iterator[None]:
 
 
 def run_ipopt(problem: Problem, numbers: Numbers, z0: np.ndarray, verbose: bool) -> Solve:
-    solver = problem.verbose_solver if verbose else problem.solver
-    tic = time.perf_counter()
-    with deferred_interrupt():
+    with deferred_interrupt():  # also around building the solver (the first call): CasADi may swallow it there
+        solver = problem.verbose_solver if verbose else problem.solver
+        tic = time.perf_counter()
         out = solver(x0=z0, p=numbers.p, lbx=0.0, ubx=1.0, lbg=numbers.lbg, ubg=numbers.ubg)
     elapsed = time.perf_counter() - tic
     stats = solver.stats()

@@ -1,0 +1,123 @@
+"""Ctrl-C: one line, exit status 130, and no half-written file (every output goes through output.py)."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+from conftest import ROOT
+
+from rolldesign import output
+
+LONG_STUDY = (ROOT / "studies" / "transient_roll_damping.toml").as_posix()
+
+
+def _wait_for(condition, timeout: float) -> bool:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if condition():
+            return True
+        time.sleep(0.05)
+    return False
+
+
+@pytest.mark.parametrize("delay", [0.1, 2.0])  # while building the solver / between and inside solves
+def test_ctrl_c_during_a_long_optimize_exits_130_and_leaves_no_partial_file(tmp_path, delay):
+    out = tmp_path / "out"
+    # thousands of starts take minutes: the run is certainly still solving when SIGINT arrives
+    argv = ["optimize", LONG_STUDY, "--starts", "5000", "--out", str(out)]
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "rolldesign.cli", *argv],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,  # its own process group, like a terminal's foreground job
+    )
+    try:
+        # the --out folder is made just before the solves start (inside the command's error handling)
+        assert _wait_for(out.is_dir, 60), "the command never started"
+        time.sleep(delay)
+        assert proc.poll() is None, proc.communicate()
+        os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C does: the whole foreground group
+        stdout, stderr = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.communicate()
+    assert proc.returncode == 130, stderr
+    assert stderr == "rolldesign optimize: interrupted\n"
+    assert stdout == ""
+    files = list(out.iterdir())
+    assert not [f for f in files if f.name.endswith(".tmp")], files
+    if (out / "result.json").exists():  # only if it was complete
+        assert json.loads((out / "result.json").read_text())["starts"] == 5000
+    else:
+        assert files == [], files
+
+
+def test_an_interrupted_write_leaves_the_old_file_and_no_temp_file(tmp_path, monkeypatch):
+    target = tmp_path / "result.json"
+    output.write_json(target, {"run": 1})
+
+    def interrupted(src, dst):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(output.os, "replace", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        output.write_json(target, {"run": 2})
+    assert json.loads(target.read_text()) == {"run": 1}
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["result.json"]
+
+
+def test_an_interrupted_first_write_leaves_nothing(tmp_path, monkeypatch):
+    real_fdopen = os.fdopen
+
+    class Exploding:
+        def __init__(self, *args, **kwargs):
+            self.file = real_fdopen(*args, **kwargs)
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            self.file.close()
+
+        def write(self, data):
+            self.file.write(data[: len(data) // 2])
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(output.os, "fdopen", Exploding)
+    with pytest.raises(KeyboardInterrupt):
+        output.write_atomic(tmp_path / "handling.csv", "a,b\n1,2\n")
+    assert list(tmp_path.iterdir()) == []
+
+
+WRITES = re.compile(
+    r"\.savefig\(|\.write_text\(|\.write_bytes\(|savetxt\(|json\.dump\(|\.to_csv\(\s*[\"'a-z_]|"
+    r"(?<![.\w])open\([^)]*[\"'][wax]b?\+?[\"']|\.open\([\"'][wax]"
+)
+
+
+def test_every_file_the_package_writes_goes_through_output_py():
+    """A write outside rolldesign/output.py could leave a half-written file behind on Ctrl-C."""
+    offenders = []
+    for path in sorted((ROOT / "rolldesign").rglob("*.py")):
+        if path.name == "output.py" and path.parent.name == "rolldesign":
+            continue
+        for number, line in enumerate(path.read_text().splitlines(), 1):
+            if WRITES.search(line):
+                offenders.append(f"{path.relative_to(ROOT)}:{number}: {line.strip()}")
+    assert offenders == []
+
+
+def test_the_write_pattern_catches_writes():
+    for line in ('open(path, "w")', "Path(p).write_text(s)", "fig.savefig(p)", "np.savetxt(p, a)", "f.open('wb')"):
+        assert WRITES.search(line), line
+    for line in ("os.open(os.devnull, os.O_WRONLY)", "path.open('rb')", "write_atomic(p, self.to_csv())"):
+        assert not WRITES.search(line), line
