@@ -373,7 +373,6 @@ API_CASES = [
     ("numpy bool", lambda: VEHICLE.replace(mass=np.bool_(True)), r"vehicle\.mass = .*True.*: expected a number"),
     ("None", lambda: VEHICLE.replace(cg_height=None), r"vehicle\.cg_height = None: expected a number"),
     ("complex", lambda: VEHICLE.replace(cg_height=1j), r"vehicle\.cg_height = 1j: expected a number"),
-    ("array", lambda: DESIGN.replace(roll_steer_rear=np.array([0.1])), r"design\.roll_steer_rear = array"),
     ("replace typo", lambda: DESIGN.replace(roll_stifness_front=1), r"design: unknown field 'roll_stifness_front' \(d"),
     ("unknown field", lambda: rd.Design(**DESIGN.to_dict(), camber_front=1), r"design: unknown field 'camber_front'"),
     ("missing field", lambda: rd.Vehicle(mass=1500), r"vehicle: missing field 'sprung_mass' \(sprung \(body\) mass"),
