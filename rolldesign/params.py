@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InputError
-from .units import to_si
+from .errors import InputError, suggest
+from .units import shown, to_si
 
 #: An admissible-range check: a predicate (elementwise on numpy arrays too) and what it expects.
 _Check = tuple[Callable[[Any], Any], str]
@@ -35,6 +35,11 @@ def _quantity_fields(cls: type) -> tuple[dataclasses.Field, ...]:
     return tuple(f for f in dataclasses.fields(cls) if "unit" in f.metadata)
 
 
+def _required(cls: type, name: str) -> bool:
+    f = next(f for f in dataclasses.fields(cls) if f.name == name)
+    return f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+
+
 def checked(value: object, unit: str, check: _Check, where: str, show_unit: bool = False) -> float | np.ndarray:
     """``value`` in SI ``unit``, checked against ``check``; errors name ``where``.
 
@@ -48,19 +53,19 @@ def checked(value: object, unit: str, check: _Check, where: str, show_unit: bool
         array the message names the first offending element, ``"<where>[i, j] = ..."``.
     """
     suffix = f" {unit}" if show_unit else ""
-    if isinstance(value, (np.ndarray, np.generic)) and not isinstance(value, (np.str_, np.bytes_)):
-        return _checked_array(value, unit, check, where, suffix)
+    if isinstance(value, np.ndarray):
+        if value.ndim:
+            return _checked_array(value, unit, check, where, suffix)
+        value = value[()]  # a 0-d array: its scalar
     number = to_si(value, unit, where)
     ok, expected = check
     if not ok(number):
-        raise InputError(f"{where} = {number:g}{suffix}: {expected}")
+        raise InputError(f"{where} = {shown(value, number)}{'' if isinstance(value, str) else suffix}: {expected}")
     return number
 
 
-def _checked_array(
-    value: np.ndarray | np.generic, unit: str, check: _Check, where: str, suffix: str
-) -> float | np.ndarray:
-    array = np.asarray(value)
+def _checked_array(value: np.ndarray, unit: str, check: _Check, where: str, suffix: str) -> np.ndarray:
+    array = value
     if array.dtype.kind not in "iuf" or array.dtype == np.bool_:
         raise InputError(f"{where} = array of {array.dtype}: expected numbers (SI, {unit})")
     if array.size == 0:
@@ -73,8 +78,6 @@ def _checked_array(
     good = np.broadcast_to(np.asarray(ok(array), dtype=bool), array.shape)
     if not good.all():
         raise InputError(f"{_element(where, array, ~good)}{suffix}: {expected}")
-    if array.ndim == 0:
-        return float(array)
     array.flags.writeable = False
     return array
 
@@ -113,6 +116,22 @@ def batch_shape(*values: object, names: tuple[str, ...] | None = None) -> tuple[
 class _Validated:
     """Convert every numeric field to an SI float and check its admissible range."""
 
+    def __new__(cls, *args: Any, **kwargs: Any):
+        # Unknown and missing fields as one-line InputErrors (with the nearest valid name) instead of
+        # the TypeError of the generated __init__. pickle and copy call __new__ without arguments.
+        if args or kwargs:
+            section = cls.__name__.lower()
+            names = [f.name for f in dataclasses.fields(cls)]
+            for key in kwargs:
+                if key not in names:
+                    raise InputError(f"{section}: unknown field {key!r}{suggest(key, names)}")
+            given = set(names[: len(args)]) | set(kwargs)
+            missing = [n for n in names if n not in given and _required(cls, n)]
+            if missing and len(args) <= len(names):
+                info = cls.field_info(missing[0]) if missing[0] in cls.field_names() else {"description": ""}
+                raise InputError(f"{section}: missing field {missing[0]!r} ({info['description']})")
+        return super().__new__(cls)
+
     def __post_init__(self) -> None:
         section = type(self).__name__.lower()
         for f in _quantity_fields(type(self)):
@@ -135,7 +154,11 @@ class _Validated:
         return batch_shape(*(getattr(self, name) for name in self.field_names()))
 
     def replace(self, **changes: Any):
-        """A copy with some fields changed (validated again)."""
+        """A copy with some fields changed (validated again; an unknown field is an `InputError`)."""
+        names = [f.name for f in dataclasses.fields(self)]
+        for key in changes:
+            if key not in names:
+                raise InputError(f"{type(self).__name__.lower()}: unknown field {key!r}{suggest(key, names)}")
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict[str, float]:
