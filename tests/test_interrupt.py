@@ -27,11 +27,16 @@ def _wait_for(condition, timeout: float) -> bool:
     return False
 
 
-@pytest.mark.parametrize("delay", [0.1, 2.0])  # while building the solver / between and inside solves
-def test_ctrl_c_during_a_long_optimize_exits_130_and_leaves_no_partial_file(tmp_path, delay):
+@pytest.mark.parametrize(
+    ("delay", "workers"),
+    # while building the solver / between and inside solves; with worker processes: while they start
+    # and while they solve (they ignore SIGINT; the parent terminates them instead of waiting)
+    [(0.1, 1), (2.0, 1), (1.0, 2), (5.0, 2)],
+)
+def test_ctrl_c_during_a_long_optimize_exits_130_and_leaves_no_partial_file(tmp_path, delay, workers):
     out = tmp_path / "out"
     # thousands of starts take minutes: the run is certainly still solving when SIGINT arrives
-    argv = ["optimize", LONG_STUDY, "--starts", "5000", "--out", str(out)]
+    argv = ["optimize", LONG_STUDY, "--starts", "5000", "--out", str(out), "--workers", str(workers)]
     proc = subprocess.Popen(
         [sys.executable, "-m", "rolldesign.cli", *argv],
         stdout=subprocess.PIPE,

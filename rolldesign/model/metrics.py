@@ -22,6 +22,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ConvergenceError, InputError, LimitExceededError, RollInstabilityError
+from ..interrupts import deferred_interrupt
 from ..params import Design, Vehicle, batch_shape, checked
 from ..units import convert
 from ..vectorize import NumpyFunction
@@ -93,6 +94,11 @@ CSE = {"cse": True}
 
 @cache
 def _subset(kind: str, names: tuple[str, ...]) -> ca.Function:
+    with deferred_interrupt():
+        return _build_subset(kind, names)
+
+
+def _build_subset(kind: str, names: tuple[str, ...]) -> ca.Function:
     model = compiled_model(kind)
     f = model.function
     args = [ca.SX.sym(f.name_in(i), f.size1_in(i)) for i in range(f.n_in())]
@@ -127,6 +133,11 @@ def tyre_values(vehicle: Vehicle) -> list[float]:
 @cache
 def compiled_model(kind: str = "linear") -> CompiledModel:
     """The `CompiledModel` of a tyre model kind (built once per process)."""
+    with deferred_interrupt():  # building runs in CasADi's C++, which may drop a Ctrl-C
+        return _compile(kind)
+
+
+def _compile(kind: str) -> CompiledModel:
     s = symbols()
     _, tyre = _tyre_inputs(kind)
     exprs = expressions(kind)
@@ -347,6 +358,10 @@ def evaluate(
         One car with load-sensitive tyres: a Newton solve did not converge (within a hair of the
         limit). Arrays flag it in ``steady_state_converged``.
     """
+    if not isinstance(vehicle, Vehicle):
+        raise InputError(f"vehicle: expected a rolldesign.Vehicle, got {type(vehicle).__name__}")
+    if not isinstance(design, Design):
+        raise InputError(f"design: expected a rolldesign.Design, got {type(design).__name__}")
     speed, a_y = operating_point(speed, lateral_acceleration)
     kind = tyre_kind(vehicle)
     wanted = _wanted(kind, metrics)

@@ -8,10 +8,11 @@ import math
 import numpy as np
 
 from ..errors import RolldesignError
+from ..interrupts import deferred_interrupt
 from ..model.metrics import metric_info
 from ..params import Design, Vehicle
 from ..units import convert
-from .numbers import CONSTRAINT_TOLERANCE, Numbers, Solve, baseline_read, decode, deferred_interrupt, snap
+from .numbers import CONSTRAINT_TOLERANCE, Numbers, Solve, baseline_read, decode, snap
 from .problem import Problem
 from .result import ConstraintResult, RequirementSensitivity, TargetResult
 from .study import OperatingPoint, Study

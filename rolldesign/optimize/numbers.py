@@ -7,11 +7,7 @@ numbers (car, bounds, targets, operating points), in microseconds.
 from __future__ import annotations
 
 import math
-import signal
-import threading
 import time
-from collections.abc import Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import TYPE_CHECKING
@@ -19,6 +15,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import InputError, RolldesignError
+from ..interrupts import deferred_interrupt
 from ..model.metrics import evaluate, tyre_kind, tyre_values
 from ..model.symbols import design_values, vehicle_values
 from ..params import Design, Vehicle
@@ -175,30 +172,6 @@ class Solve:
 def snap(z: np.ndarray) -> np.ndarray:
     """Put scaled variables within `BOUND_SNAP` of a bound on it (IPOPT stays ~1e-9 inside bounds)."""
     return np.where(z < BOUND_SNAP, 0.0, np.where(z > 1 - BOUND_SNAP, 1.0, z))
-
-
-@contextmanager
-def deferred_interrupt() -> Iterator[None]:
-    """Hold Ctrl-C (SIGINT) during one IPOPT solve and raise `KeyboardInterrupt` right after it.
-
-    CasADi turns a `KeyboardInterrupt` inside IPOPT into a failed solve ("NonIpopt_Exception_Thrown",
-    with a warning on stderr), so a multi-start would carry on with the next start and Ctrl-C would
-    never stop it. A solve takes milliseconds; the interrupt is honoured when it returns. Outside the
-    main thread, or when SIGINT is not Python's default handler, nothing changes.
-    """
-    if threading.current_thread() is not threading.main_thread() or (
-        signal.getsignal(signal.SIGINT) is not signal.default_int_handler
-    ):
-        yield
-        return
-    received: list[int] = []
-    signal.signal(signal.SIGINT, lambda signum, frame: received.append(signum))
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, signal.default_int_handler)
-    if received:
-        raise KeyboardInterrupt
 
 
 def run_ipopt(problem: Problem, numbers: Numbers, z0: np.ndarray, verbose: bool) -> Solve:

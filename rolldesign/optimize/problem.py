@@ -14,6 +14,7 @@ from typing import ClassVar
 
 import casadi as ca
 
+from ..interrupts import deferred_interrupt
 from ..model.metrics import MODE_METRICS, RESPONSE_METRICS, compiled_model
 from ..params import Design, Vehicle
 from .study import DERIVED_VARIABLES, VEHICLE_VARIABLES
@@ -232,5 +233,6 @@ _PROBLEMS: dict[Structure, Problem] = {}
 def problem_for(structure: Structure) -> Problem:
     """The built `Problem` of a structure (built on first use, then reused)."""
     if structure not in _PROBLEMS:
-        _PROBLEMS[structure] = Problem(structure)
+        with deferred_interrupt():  # building runs in CasADi's C++, which may drop a Ctrl-C
+            _PROBLEMS[structure] = Problem(structure)
     return _PROBLEMS[structure]

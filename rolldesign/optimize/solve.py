@@ -12,8 +12,11 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Iterable, Sequence
+import signal
+import threading
+from collections.abc import Iterable, Iterator, Sequence
 from concurrent.futures import Executor
+from contextlib import contextmanager
 
 import numpy as np
 
@@ -88,13 +91,12 @@ def optimize(
     points = [numbers.start if initial is None else scaled(study, initial)]
     if starts > 1:
         points += list(latin_hypercube(starts - 1, len(study.variables), seed))
-    if workers < 1:
-        raise InputError(f"workers = {workers}: expected at least 1")
+    _check_parallel(workers, executor)
     if executor is not None and len(points) > 1:
-        runs = _run_on(executor, study, points, _size_of(executor, workers))
+        runs = _in_chunks(executor, _solve_points, study, points, _size_of(executor, workers))
     elif workers > 1 and len(points) > 1:
         with _process_pool(workers) as pool:
-            runs = _run_on(pool, study, points, workers)
+            runs = _in_chunks(pool, _solve_points, study, points, workers)
     else:
         runs = _solve_points(study, points, verbose)
     good = [run for run, ok in runs if ok]
@@ -124,17 +126,32 @@ def _solve_points(study: Study, points: Sequence[np.ndarray], verbose: bool = Fa
     numbers = numbers_of(study, problem)
     runs = []
     for z0 in points:
+        if _STOP is not None and _STOP.is_set():  # the parent was interrupted: its answer is not wanted
+            break
         run = run_ipopt(problem, numbers, z0, verbose)
         runs.append((run, run.converged and diagnosis.feasible(study, problem, numbers, run.z)))
     return runs
 
 
-def _run_on(executor: Executor, study: Study, points: list[np.ndarray], workers: int) -> list[tuple[Solve, bool]]:
-    """The starting points in contiguous chunks on ``executor`` (two per worker), in their order."""
-    count = min(len(points), 2 * max(1, workers))
-    bounds = np.linspace(0, len(points), count + 1).round().astype(int)
-    futures = [executor.submit(_solve_points, study, points[a:b]) for a, b in zip(bounds[:-1], bounds[1:])]
-    return [run for future in futures for run in future.result()]
+def _in_chunks(executor: Executor, task, common, items: list, workers: int) -> list:
+    """``task(common, chunk)`` over contiguous chunks of ``items`` on ``executor`` (two chunks per worker);
+    the results concatenated in the order of ``items``. Pending chunks are cancelled on an error or Ctrl-C."""
+    count = min(len(items), 2 * max(1, workers))
+    bounds = np.linspace(0, len(items), count + 1).round().astype(int)
+    futures = [executor.submit(task, common, items[a:b]) for a, b in zip(bounds[:-1], bounds[1:])]
+    try:
+        return [value for future in futures for value in future.result()]
+    except BaseException:
+        for future in futures:
+            future.cancel()
+        raise
+
+
+def _check_parallel(workers: object, executor: object) -> None:
+    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
+        raise InputError(f"workers = {workers!r}: expected a whole number >= 1")
+    if executor is not None and not isinstance(executor, Executor):
+        raise InputError(f"executor = {executor!r}: expected a concurrent.futures.Executor (process-based) or None")
 
 
 def _size_of(executor: Executor, workers: int) -> int:
@@ -142,12 +159,55 @@ def _size_of(executor: Executor, workers: int) -> int:
     return workers if workers > 1 else getattr(executor, "_max_workers", None) or os.cpu_count() or 1
 
 
-def _process_pool(workers: int) -> Executor:
+@contextmanager
+def _process_pool(workers: int) -> Iterator[Executor]:
+    """A new pool of ``workers`` spawned processes for one call.
+
+    Its workers ignore SIGINT, so Ctrl-C reaches only this process. It then cancels what is pending
+    and sets a stop event that the workers check between starts, so they return within one solve,
+    and re-raises once they have (terminating them instead can hang multiprocessing at exit).
+    """
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
     context = multiprocessing.get_context("spawn")  # CasADi objects are not fork-safe to share
-    return ProcessPoolExecutor(max_workers=workers, mp_context=context)
+    stop = context.Event()
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_init_worker, initargs=(stop,))
+    try:
+        _spawn_ignoring_interrupts(pool, workers)
+        yield pool
+    except BaseException:
+        stop.set()
+        pool.shutdown(wait=True, cancel_futures=True)
+        raise
+    pool.shutdown()
+
+
+#: In a worker of `_process_pool`: set when the parent was interrupted.
+_STOP = None
+
+
+def _init_worker(stop) -> None:
+    global _STOP
+    _STOP = stop
+    _ignore_interrupts()
+
+
+def _ignore_interrupts() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _spawn_ignoring_interrupts(pool: Executor, workers: int) -> None:
+    """Start the pool's processes now, with SIGINT ignored: an ignored signal stays ignored across
+    exec, so a Ctrl-C while they import (about a second) does not print their tracebacks."""
+    if threading.current_thread() is not threading.main_thread():
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        for _ in range(workers):  # a spawn pool starts one process per submit while none is idle
+            pool.submit(_ignore_interrupts)
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def optimize_many(
@@ -175,24 +235,19 @@ def optimize_many(
         One per study, in order.
     """
     studies = list(studies)
-    if workers < 1:
-        raise InputError(f"workers = {workers}: expected at least 1")
+    _check_parallel(workers, executor)
+    for i, study in enumerate(studies):
+        if not isinstance(study, Study):
+            raise InputError(f"studies[{i}]: expected a Study, got {type(study).__name__}")
     if executor is None and (workers == 1 or len(studies) < 2):
         return [optimize(study, **options) for study in studies]
     if executor is not None:
-        return _many_on(executor, studies, _size_of(executor, workers), options)
+        return _in_chunks(executor, _optimize_chunk, options, studies, _size_of(executor, workers))
     with _process_pool(workers) as pool:
-        return _many_on(pool, studies, workers, options)
+        return _in_chunks(pool, _optimize_chunk, options, studies, workers)
 
 
-def _many_on(executor: Executor, studies: list[Study], workers: int, options: dict) -> list[Result]:
-    count = min(len(studies), 2 * max(1, workers))
-    bounds = np.linspace(0, len(studies), count + 1).round().astype(int)
-    futures = [executor.submit(_optimize_chunk, studies[a:b], options) for a, b in zip(bounds[:-1], bounds[1:])]
-    return [result for future in futures for result in future.result()]
-
-
-def _optimize_chunk(studies: list[Study], options: dict) -> list[Result]:
+def _optimize_chunk(options: dict, studies: list[Study]) -> list[Result]:
     return [optimize(study, **options) for study in studies]
 
 
