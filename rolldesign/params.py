@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cache
 from typing import Any
 
 import numpy as np
@@ -30,11 +31,24 @@ def _quantity(unit: str, display: str, description: str, check: _Check = POSITIV
     return field(metadata={"unit": unit, "display": display, "description": description, "check": check}, **kw)
 
 
+@cache
 def _quantity_fields(cls: type) -> tuple[dataclasses.Field, ...]:
     """The numeric fields of a validated dataclass (those declared with `_quantity`)."""
     return tuple(f for f in dataclasses.fields(cls) if "unit" in f.metadata)
 
 
+@cache
+def _metadata(cls: type) -> dict[str, Any]:
+    """Field name -> its `_quantity` metadata (unit, display, description, check)."""
+    return {f.name: f.metadata for f in _quantity_fields(cls)}
+
+
+@cache
+def _field_names(cls: type) -> tuple[str, ...]:
+    return tuple(f.name for f in dataclasses.fields(cls))
+
+
+@cache
 def _required(cls: type, name: str) -> bool:
     f = next(f for f in dataclasses.fields(cls) if f.name == name)
     return f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
@@ -91,7 +105,7 @@ def _element(where: str, array: np.ndarray, bad: np.ndarray) -> str:
 
 def checked_value(cls: type, name: str, value: object, where: str) -> float | np.ndarray:
     """``value`` of field ``name`` of ``cls`` in SI, checked (`checked`); errors name ``where``."""
-    metadata = next(f for f in _quantity_fields(cls) if f.name == name).metadata
+    metadata = _metadata(cls)[name]
     return checked(value, metadata["unit"], metadata["check"], where)
 
 
@@ -121,7 +135,7 @@ class _Validated:
         # the TypeError of the generated __init__. pickle and copy call __new__ without arguments.
         if args or kwargs:
             section = cls.__name__.lower()
-            names = [f.name for f in dataclasses.fields(cls)]
+            names = _field_names(cls)
             for key in kwargs:
                 if key not in names:
                     raise InputError(f"{section}: unknown field {key!r}{suggest(key, names)}")
@@ -134,11 +148,14 @@ class _Validated:
 
     def __post_init__(self) -> None:
         section = type(self).__name__.lower()
-        for f in _quantity_fields(type(self)):
-            value = checked_value(type(self), f.name, getattr(self, f.name), f"{section}.{f.name}")
-            object.__setattr__(self, f.name, value)
-        names = self.field_names()
-        batch_shape(*(getattr(self, name) for name in names), names=tuple(f"{section}.{n}" for n in names))
+        batch = False
+        for name, metadata in _metadata(type(self)).items():
+            value = checked(getattr(self, name), metadata["unit"], metadata["check"], f"{section}.{name}")
+            batch = batch or isinstance(value, np.ndarray)
+            object.__setattr__(self, name, value)
+        if batch:
+            names = self.field_names()
+            batch_shape(*(getattr(self, name) for name in names), names=tuple(f"{section}.{n}" for n in names))
         self._check_consistency()
 
     def _check_consistency(self) -> None:
@@ -168,12 +185,12 @@ class _Validated:
     @classmethod
     def field_names(cls) -> tuple[str, ...]:
         """The numeric fields, in the order of the model's parameter vector."""
-        return tuple(f.name for f in _quantity_fields(cls))
+        return tuple(_metadata(cls))
 
     @classmethod
     def field_info(cls, name: str) -> dict[str, Any]:
         """Unit, display unit, description of one field."""
-        return dict(next(f for f in _quantity_fields(cls) if f.name == name).metadata)
+        return dict(_metadata(cls)[name])
 
 
 @dataclass(frozen=True)

@@ -89,5 +89,10 @@ def shown(value: object, number: float) -> str:
 
 
 def convert(value: float, from_unit: str, to_unit: str) -> float:
-    """Convert a float between two units (e.g. SI to a display unit)."""
-    return float(registry().Quantity(value, from_unit).to(to_unit).magnitude)
+    """Convert a float between two units (e.g. SI to a display unit; every unit here is a pure scale)."""
+    return value * _factor(from_unit, to_unit)
+
+
+@lru_cache(maxsize=256)
+def _factor(from_unit: str, to_unit: str) -> float:
+    return float(registry().Quantity(1.0, from_unit).to(to_unit).magnitude)
