@@ -18,6 +18,7 @@ from importlib.resources import files
 import numpy as np
 
 import rolldesign as rd
+from rolldesign import vectorize
 from rolldesign.model.metrics import STEADY_STATE_METRICS, compiled_model
 from rolldesign.model.symbols import vehicle_values
 
@@ -107,6 +108,11 @@ def run(designs: int = 1_000_000, repeats: int = 5) -> dict:
 
     ours()  # build the replay once (not timed)
     t_ours, result = _median_time(ours, repeats)
+    threads, vectorize.THREADS = vectorize.THREADS, 1
+    try:
+        t_one, _ = _median_time(ours, repeats)
+    finally:
+        vectorize.THREADS = threads
     t_hand, reference = _median_time(lambda: hand_written(vehicle, fields, SPEED, LATERAL_ACCELERATION), repeats)
     stable = result["roll_stable"] > 0
     for name in names:
@@ -125,6 +131,9 @@ def run(designs: int = 1_000_000, repeats: int = 5) -> dict:
         "metrics": len(names),
         "designs_per_second": designs / t_ours,
         "seconds": t_ours,
+        "threads": threads,
+        "one_thread_designs_per_second": designs / t_one,
+        "one_thread_ratio_to_hand_written_numpy": t_one / t_hand,
         "hand_written_numpy_designs_per_second": designs / t_hand,
         "ratio_to_hand_written_numpy": t_ours / t_hand,
         "function_map_designs_per_second": designs / t_map,
@@ -138,7 +147,9 @@ def report(r: dict) -> str:
         [
             f"bulk evaluation: {r['designs']:,} random designs of the sedan, all {r['metrics']} steady-state metrics",
             f"  rolldesign.evaluate (numpy replay)  {r['designs_per_second'] / 1e6:7.2f} M designs/s  "
-            f"({r['seconds']:.3f} s; goal >= 5 M/s)",
+            f"({r['seconds']:.3f} s, {r['threads']} threads; goal >= 5 M/s)",
+            f"  the same in one thread              {r['one_thread_designs_per_second'] / 1e6:7.2f} M designs/s  "
+            f"({r['one_thread_ratio_to_hand_written_numpy']:.2f}x the hand-written time)",
             f"  hand-written numpy                  "
             f"{r['hand_written_numpy_designs_per_second'] / 1e6:7.2f} M designs/s  "
             f"(rolldesign takes {r['ratio_to_hand_written_numpy']:.2f}x its time; goal <= 2x)",

@@ -59,12 +59,17 @@ def markdown(summary: dict) -> str:
         (
             f"bulk: {b['metrics']} steady-state metrics, 10⁶ designs",
             f"{b['designs_per_second'] / 1e6:.1f} M designs/s",
-            "goal ≥ 5 M/s",
+            f"goal ≥ 5 M/s; {b['threads']} threads",
         ),
         (
             "bulk vs hand-written vectorised numpy",
             f"{b['ratio_to_hand_written_numpy']:.2f}× its time",
             f"goal ≤ 2×; numpy {b['hand_written_numpy_designs_per_second'] / 1e6:.1f} M/s",
+        ),
+        (
+            "bulk in one thread",
+            f"{b['one_thread_designs_per_second'] / 1e6:.1f} M designs/s",
+            f"{b['one_thread_ratio_to_hand_written_numpy']:.2f}× the numpy time",
         ),
         ("bulk vs casadi `Function.map`, numpy in/out", f"{b['speedup_over_function_map']:.0f}× faster", ""),
         (

@@ -67,8 +67,10 @@ _UNARY = {
 }
 
 
-#: Points per pass of the replay: small enough that the work registers stay in cache.
-CHUNK = 8192
+#: Points per pass of the replay. Measured on 2 cores for 10^6 designs (`benchmarks/bulk.py`): 8192 to
+#: 65536 run alike in one thread (~8 M/s); two threads gain only with long chunks (65536: ~11.5 M/s,
+#: 8192: slower than one thread, the GIL between short ufuncs dominates).
+CHUNK = 65536
 #: Threads for batches of many chunks (one per core, at most 4).
 THREADS = min(4, os.cpu_count() or 1)
 
@@ -119,7 +121,7 @@ class NumpyFunction:
     def rows(
         self,
         *inputs: Sequence[ArrayLike],
-        chunk: int = CHUNK,
+        chunk: int | None = None,
         progress: Callable[[int, int], None] | None = None,
         threads: int | None = None,
     ) -> list[np.ndarray]:
@@ -130,6 +132,7 @@ class NumpyFunction:
         releases the GIL inside its ufuncs); ``progress(done, total)`` is called after each chunk.
         """
         f = self.function
+        chunk = CHUNK if chunk is None else chunk
         for i, rows in enumerate(inputs):
             if len(rows) != f.nnz_in(i):
                 raise ValueError(f"{f.name()} input {f.name_in(i)}: {len(rows)} rows, expected {f.nnz_in(i)}")
