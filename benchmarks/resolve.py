@@ -65,6 +65,15 @@ def run(solves: int = 100) -> dict:
         iterations.append(result.iterations)
         assert result.success, result.message
 
+    sqp_times, sqp_agreement, sqp_solvers = [], [], set()
+    optimize(studies[0], method="sqp")  # build the SQP solver once (not timed)
+    for s in studies:
+        result = optimize(s, method="sqp")
+        sqp_times.append(result.solve_time)
+        sqp_solvers.add(result.solver)
+        assert result.success, result.message
+        sqp_agreement.append(abs(result.objective - optimize(s).objective) / max(1e-12, abs(result.objective)))
+
     problem = problem_for(structure_of(study))
     g_fn = ca.Function("g", [problem.z, problem.params.vector], [problem.g])
     slsqp, agreement = [], []
@@ -86,6 +95,10 @@ def run(solves: int = 100) -> dict:
         "speedup_over_slsqp_fd": median_slsqp / median_solver,
         "speedup_over_slsqp_fd_full_optimize": median_slsqp / median_full,
         "objective_agreement_median_relative": statistics.median(agreement),
+        "sqp_median_resolve_ms": statistics.median(sqp_times) * 1e3,
+        "sqp_speedup_over_ipopt": median_solver / statistics.median(sqp_times),
+        "sqp_objective_agreement_max_relative": max(sqp_agreement),
+        "sqp_solvers_used": sorted(sqp_solvers),
     }
 
 
@@ -101,6 +114,10 @@ def report(r: dict) -> str:
             f"  speed-up over SLSQP-FD               {r['speedup_over_slsqp_fd']:8.1f} x    (goal >= 10x; "
             f"{r['speedup_over_slsqp_fd_full_optimize']:.1f}x counting the whole optimize())",
             f"  objectives agree to (median, relative) {r['objective_agreement_median_relative']:.1e}",
+            f"  method='sqp' (opt-in), median        {r['sqp_median_resolve_ms']:8.2f} ms   "
+            f"({r['sqp_speedup_over_ipopt']:.1f}x IPOPT; objectives within "
+            f"{r['sqp_objective_agreement_max_relative']:.1e}"
+            f"; answered by {', '.join(r['sqp_solvers_used'])})",
         ]
     )
 

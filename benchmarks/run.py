@@ -57,6 +57,11 @@ def markdown(summary: dict) -> str:
             f"goal ≥ 10×; SLSQP {r['slsqp_fd_median_ms']:.0f} ms",
         ),
         (
+            're-solve with `method="sqp"` (opt-in), median',
+            f"{r['sqp_median_resolve_ms']:.2f} ms",
+            f"{r['sqp_speedup_over_ipopt']:.1f}× faster than IPOPT, same optimum",
+        ),
+        (
             f"bulk: {b['metrics']} steady-state metrics, 10⁶ designs",
             f"{b['designs_per_second'] / 1e6:.1f} M designs/s",
             f"goal ≥ 5 M/s; {b['threads']} threads",

@@ -46,7 +46,9 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
     path = args.study or str(files("rolldesign") / "examples" / "default_study.toml")
     study = load_study(path)
     folder = output_folder(args.out) if args.out else None
-    result = optimize(study, starts=args.starts, seed=args.seed, verbose=args.verbose, workers=args.workers)
+    result = optimize(
+        study, starts=args.starts, seed=args.seed, verbose=args.verbose, workers=args.workers, method=args.method
+    )
     data = result.to_dict(timing=False)  # byte-identical output for the same study
     if folder is not None:
         from .optimize.figures import design_change_figure
@@ -225,6 +227,12 @@ def build_parser() -> argparse.ArgumentParser:
     op.add_argument("--starts", type=_positive_int, default=1, help="number of starting points (multi-start)")
     op.add_argument("--seed", type=_seed, default=0, help="seed of the multi-start points (a whole number >= 0)")
     op.add_argument("--workers", type=_positive_int, default=1, help="processes for the starts (many starts only)")
+    op.add_argument(
+        "--method",
+        choices=("ipopt", "sqp"),
+        default="ipopt",
+        help="NLP solver: ipopt (default) or sqp (SQP first, IPOPT where it fails; faster on linear-tyre studies)",
+    )
     op.set_defaults(run=_cmd_optimize)
 
     se = commands.add_parser(

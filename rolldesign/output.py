@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import json
 import os
+import sys
 import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -21,6 +24,24 @@ def output_folder(path: str | Path) -> Path:
     except OSError as exc:
         raise InputError(f"--out {folder}: cannot create folder ({exc.strerror})") from None
     return folder
+
+
+@contextmanager
+def silenced_output() -> Iterator[None]:
+    """Send what C libraries write to file descriptors 1 and 2 to /dev/null meanwhile (not thread-safe)."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    saved = [os.dup(1), os.dup(2)]
+    null = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(null, 1)
+        os.dup2(null, 2)
+        yield
+    finally:
+        os.dup2(saved[0], 1)
+        os.dup2(saved[1], 2)
+        for fd in (*saved, null):
+            os.close(fd)
 
 
 def write_atomic(path: str | Path, data: bytes | str) -> Path:

@@ -18,6 +18,7 @@ from ..errors import InputError, RolldesignError
 from ..interrupts import deferred_interrupt
 from ..model.metrics import evaluate, tyre_kind, tyre_values
 from ..model.symbols import design_values, vehicle_values
+from ..output import silenced_output
 from ..params import Design, Vehicle
 from .problem import Problem, Structure
 from .study import OperatingPoint, Study, baseline_value
@@ -167,11 +168,35 @@ class Solve:
     converged: bool
     iterations: int
     time: float
+    #: Which solver found ``z``: "ipopt", "sqpmethod", or "ipopt after sqpmethod (<its status>)".
+    solver: str = "ipopt"
 
 
 def snap(z: np.ndarray) -> np.ndarray:
     """Put scaled variables within `BOUND_SNAP` of a bound on it (IPOPT stays ~1e-9 inside bounds)."""
     return np.where(z < BOUND_SNAP, 0.0, np.where(z > 1 - BOUND_SNAP, 1.0, z))
+
+
+#: The NLP solvers `optimize` offers: IPOPT, and SQP with IPOPT as its fallback.
+METHODS = ("ipopt", "sqp")
+
+
+def run_solver(problem: Problem, numbers: Numbers, z0: np.ndarray, verbose: bool, method: str = "ipopt") -> Solve:
+    """One solve from ``z0``: IPOPT, or (``method="sqp"``) SQP first and IPOPT from ``z0`` if it fails."""
+    if method == "ipopt" or verbose:
+        return run_ipopt(problem, numbers, z0, verbose)
+    first = run_sqp(problem, numbers, z0)
+    if first.converged:
+        return first
+    return fallback(first, run_ipopt(problem, numbers, z0, False))
+
+
+def fallback(sqp: Solve, ipopt: Solve) -> Solve:
+    """IPOPT's solve after a failed SQP attempt; the status, iterations and time record both."""
+    ipopt.solver = f"ipopt after sqpmethod ({sqp.status})"
+    ipopt.iterations += sqp.iterations
+    ipopt.time += sqp.time
+    return ipopt
 
 
 def run_ipopt(problem: Problem, numbers: Numbers, z0: np.ndarray, verbose: bool) -> Solve:
@@ -180,6 +205,23 @@ def run_ipopt(problem: Problem, numbers: Numbers, z0: np.ndarray, verbose: bool)
         tic = time.perf_counter()
         out = solver(x0=z0, p=numbers.p, lbx=0.0, ubx=1.0, lbg=numbers.lbg, ubg=numbers.ubg)
     elapsed = time.perf_counter() - tic
+    return _solve_of(solver, out, elapsed)
+
+
+def run_sqp(problem: Problem, numbers: Numbers, z0: np.ndarray) -> Solve:
+    """One solve with `Problem.sqp_solver` (its C libraries' output silenced)."""
+    with deferred_interrupt():
+        solver = problem.sqp_solver
+        tic = time.perf_counter()
+        with silenced_output():
+            out = solver(x0=z0, p=numbers.p, lbx=0.0, ubx=1.0, lbg=numbers.lbg, ubg=numbers.ubg)
+    elapsed = time.perf_counter() - tic
+    solve = _solve_of(solver, out, elapsed)
+    solve.solver = "sqpmethod"
+    return solve
+
+
+def _solve_of(solver, out: dict, elapsed: float) -> Solve:
     stats = solver.stats()
     z = np.asarray(out["x"]).ravel()
     z = snap(z)

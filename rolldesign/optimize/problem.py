@@ -16,6 +16,7 @@ import casadi as ca
 
 from ..interrupts import deferred_interrupt
 from ..model.metrics import MODE_METRICS, RESPONSE_METRICS, compiled_model
+from ..output import silenced_output
 from ..params import Design, Vehicle
 from .study import DERIVED_VARIABLES, VEHICLE_VARIABLES
 
@@ -217,6 +218,29 @@ class Problem:
         return ca.nlpsol("rolldesign_study", "ipopt", nlp, self.options(verbose))
 
     @cached_property
+    def sqp_solver(self) -> ca.Function:
+        """SQP (CasADi ``sqpmethod``, exact Hessian, qpOASES QPs) on the same NLP: the opt-in fast path.
+
+        qpOASES prints a licence banner when built and messages on failed QPs, straight to the file
+        descriptors, so it is built (and run, `numbers.run_sqp`) with them silenced.
+        """
+        options = {
+            "qpsol": "qpoases",
+            "qpsol_options": {"printLevel": "none", "error_on_fail": False},
+            "max_iter": SQP_MAX_ITER,
+            "tol_pr": 1e-10,
+            "tol_du": 1e-10,
+            "print_header": False,
+            "print_iteration": False,
+            "print_status": False,
+            "print_time": 0,
+            "error_on_fail": False,
+        }
+        nlp = {"x": self.z, "p": self.params.vector, "f": self.f, "g": self.g}
+        with silenced_output():
+            return ca.nlpsol("rolldesign_study_sqp", "sqpmethod", nlp, options)
+
+    @cached_property
     def elastic_solver(self) -> ca.Function:
         """min sum(slack) s.t. lower <= g_i + s_lo_i - s_hi_i <= upper (guards stay hard)."""
         nc = self.n_constraints
@@ -226,6 +250,9 @@ class Problem:
         nlp = {"x": ca.vertcat(self.z, s_lo, s_hi), "p": self.params.vector, "f": f, "g": g}
         return ca.nlpsol("rolldesign_elastic", "ipopt", nlp, self.options(False))
 
+
+#: Iterations of the SQP fast path before it gives up and IPOPT solves (a failing SQP is slow).
+SQP_MAX_ITER = 50
 
 _PROBLEMS: dict[Structure, Problem] = {}
 

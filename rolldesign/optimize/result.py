@@ -14,6 +14,10 @@ from .study import OperatingPoint, variable_units
 CONVERGED_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 
 
+def _solver_label(solver: str) -> str:
+    return {"ipopt": "IPOPT", "sqpmethod": "SQP"}.get(solver, solver.replace("ipopt", "IPOPT", 1))
+
+
 def _shown(metric: str, value: float | None) -> str:
     if value is None:
         return "-"
@@ -128,6 +132,8 @@ class Result:
     notes: tuple[str, ...] = field(default_factory=tuple)
     requirement_sensitivities: tuple[RequirementSensitivity, ...] = ()
     target_gradients: tuple[tuple[int, str, float], ...] = ()  # (target index, variable, d metric / d variable, SI)
+    #: The solver whose answer this is: "ipopt", "sqpmethod" or "ipopt after sqpmethod (<its status>)".
+    solver: str = "ipopt"
 
     def variable_value(self, name: str, which: str = "after") -> float:
         vehicle, design = (self.vehicle, self.design) if which == "after" else (self.baseline_vehicle, self.baseline)
@@ -166,6 +172,7 @@ class Result:
             "success": self.success,
             "optimal": self.success,
             "status": self.status,
+            "solver": self.solver,
             "design_status": self.design_status,
             "message": self.message,
             "design": self.design.to_dict(),
@@ -206,7 +213,8 @@ class Result:
         if self.success and any(note.startswith("targets not reached") for note in self.notes):
             head += "; the targets are not all reached (see the notes)"
         lines = [
-            f"{head} (IPOPT: {self.status}, {self.iterations} iterations, {self.solve_time * 1e3:.1f} ms"
+            f"{head} ({_solver_label(self.solver)}: {self.status}, {self.iterations} iterations, "
+            f"{self.solve_time * 1e3:.1f} ms"
             + (f", {self.starts_reached}/{self.starts} starts reached the best" if self.starts > 1 else "")
             + ")"
         ]

@@ -25,15 +25,18 @@ from . import diagnosis
 from .numbers import (
     CONSTRAINT_TOLERANCE,
     DEFAULT_SPEED,
+    METHODS,
     Numbers,
     Solve,
     baseline_read,
     decode,
     evaluated,
+    fallback,
     latin_hypercube,
     numbers_of,
     reads,
     run_ipopt,
+    run_solver,
     scaled,
     structure_of,
 )
@@ -50,6 +53,7 @@ def optimize(
     initial: Result | None = None,
     workers: int = 1,
     executor: Executor | None = None,
+    method: str = "ipopt",
 ) -> Result:
     """Solve a design study with IPOPT.
 
@@ -76,29 +80,38 @@ def optimize(
         workers keep their built solvers, so even tens of starts gain. The starts go in two chunks
         per worker; ``workers`` > 1 then says how many workers the executor has (default: its
         ``_max_workers`` if it has one, else the number of cores).
+    method
+        ``"ipopt"`` (default), or ``"sqp"``: CasADi's SQP method (exact Hessian, qpOASES) first, 5-10x
+        faster on the smooth linear-tyre studies (`benchmarks/resolve.py`); where it does not
+        converge, or its answer fails the independent re-evaluation, IPOPT solves from the same start,
+        so the answer is never less right, only sometimes slower (the load-sensitive study, conflicting
+        constraints). ``Result.solver`` says which solver's answer it is.
 
     Returns
     -------
     Result
-        ``success`` only when IPOPT converged and every constraint holds on re-evaluation.
+        ``success`` only when the solver converged and every constraint holds on re-evaluation.
     """
     if not isinstance(study, Study):
         raise InputError(f"study: expected a Study, got {type(study).__name__}")
     if isinstance(starts, bool) or not isinstance(starts, (int, np.integer)) or starts < 1:
         raise InputError(f"starts = {starts!r}: expected a whole number >= 1")
+    if method not in METHODS:
+        raise InputError(f"method = {method!r}: expected one of {', '.join(map(repr, METHODS))}")
     problem = problem_for(structure_of(study))
     numbers = numbers_of(study, problem)
     points = [numbers.start if initial is None else scaled(study, initial)]
     if starts > 1:
         points += list(latin_hypercube(starts - 1, len(study.variables), seed))
     _check_parallel(workers, executor)
+    task = (study, method)
     if executor is not None and len(points) > 1:
-        runs = _in_chunks(executor, _solve_points, study, points, _size_of(executor, workers))
+        runs = _in_chunks(executor, _solve_points, task, points, _size_of(executor, workers))
     elif workers > 1 and len(points) > 1:
         with _process_pool(workers) as pool:
-            runs = _in_chunks(pool, _solve_points, study, points, workers)
+            runs = _in_chunks(pool, _solve_points, task, points, workers)
     else:
-        runs = _solve_points(study, points, verbose)
+        runs = _solve_points(task, points, verbose)
     good = [run for run, ok in runs if ok]
     best = min(good or [run for run, _ in runs], key=lambda r: r.objective if math.isfinite(r.objective) else math.inf)
     reached = sum(abs(r.objective - best.objective) <= 1e-6 * max(1.0, abs(best.objective)) for r in good)
@@ -117,19 +130,27 @@ def optimize(
     )
 
 
-def _solve_points(study: Study, points: Sequence[np.ndarray], verbose: bool = False) -> list[tuple[Solve, bool]]:
-    """Solve from each starting point; each run with whether it is feasible on re-evaluation.
+def _solve_points(
+    task: tuple[Study, str], points: Sequence[np.ndarray], verbose: bool = False
+) -> list[tuple[Solve, bool]]:
+    """Solve a (study, method) from each starting point; each run with whether it is feasible on
+    re-evaluation (an SQP answer that is not is solved again by IPOPT).
 
     Also the task a worker process runs: the solver is built once per process and structure.
     """
+    study, method = task
     problem = problem_for(structure_of(study))
     numbers = numbers_of(study, problem)
     runs = []
     for z0 in points:
         if _STOP is not None and _STOP.is_set():  # the parent was interrupted: its answer is not wanted
             break
-        run = run_ipopt(problem, numbers, z0, verbose)
-        runs.append((run, run.converged and diagnosis.feasible(study, problem, numbers, run.z)))
+        run = run_solver(problem, numbers, z0, verbose, method)
+        feasible = run.converged and diagnosis.feasible(study, problem, numbers, run.z)
+        if run.solver == "sqpmethod" and not feasible:
+            run = fallback(run, run_ipopt(problem, numbers, z0, False))
+            feasible = run.converged and diagnosis.feasible(study, problem, numbers, run.z)
+        runs.append((run, feasible))
     return runs
 
 
@@ -323,6 +344,7 @@ def _result(
     return Result(
         success=success,
         status=run.status,
+        solver=run.solver,
         message=message,
         vehicle=vehicle,
         design=design,
