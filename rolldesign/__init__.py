@@ -4,7 +4,9 @@ Theory: ``docs/theory.md`` (M. Abe, Vehicle Handling Dynamics, ch. 6). Everythin
 strings ("65 kN*m/rad") are accepted at the edges.
 """
 
-from .diagram import HandlingDiagram, handling_diagram
+from importlib import import_module
+from typing import TYPE_CHECKING
+
 from .errors import (
     ConvergenceError,
     InputError,
@@ -13,11 +15,42 @@ from .errors import (
     RollInstabilityError,
     TransientError,
 )
-from .files import load
-from .model import FLAGS, METRICS, TYRE_METRICS, StateSpace, evaluate, state_space
-from .optimize import Constraint, Objective, Result, Study, Target, Variable, load_study, optimize, optimize_many
-from .params import Design, Tyre, TyreModel, Vehicle
-from .transient import frequency_response, modes, step_response, transient_metrics
+
+#: Public name -> the module that defines it. They are imported on first use (PEP 562), so that
+#: ``import rolldesign`` and the ``rolldesign`` command start without CasADi, and a Ctrl-C while it
+#: loads is handled by the command line like any other.
+_LAZY = {
+    **dict.fromkeys(("HandlingDiagram", "handling_diagram"), ".diagram"),
+    "load": ".files",
+    **dict.fromkeys(("FLAGS", "METRICS", "TYRE_METRICS", "StateSpace", "evaluate", "state_space"), ".model"),
+    **dict.fromkeys(
+        ("Constraint", "Objective", "Result", "Study", "Target", "Variable", "load_study", "optimize", "optimize_many"),
+        ".optimize",
+    ),
+    **dict.fromkeys(("Design", "Tyre", "TyreModel", "Vehicle"), ".params"),
+    **dict.fromkeys(("frequency_response", "modes", "step_response", "transient_metrics"), ".transient"),
+}
+
+if TYPE_CHECKING:
+    from .diagram import HandlingDiagram, handling_diagram
+    from .files import load
+    from .model import FLAGS, METRICS, TYRE_METRICS, StateSpace, evaluate, state_space
+    from .optimize import Constraint, Objective, Result, Study, Target, Variable, load_study, optimize, optimize_many
+    from .params import Design, Tyre, TyreModel, Vehicle
+    from .transient import frequency_response, modes, step_response, transient_metrics
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        value = getattr(import_module(_LAZY[name], __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'rolldesign' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_LAZY})
+
 
 __version__ = "0.1.0"
 

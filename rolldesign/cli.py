@@ -13,13 +13,10 @@ import os
 import sys
 from collections.abc import Sequence
 
-from .diagram import DEFAULT_POINTS, handling_diagram
 from .errors import InputError, RolldesignError, one_line
-from .files import load
-from .model.metrics import evaluate, operating_point
-from .output import output_folder, save_figure, write_json
-from .report import json_safe, metrics_report
-from .units import convert
+
+# The model (CasADi, pint, matplotlib) is imported when the parser is built and the commands run,
+# inside `main`'s error handling, so a Ctrl-C while it loads exits 130 with one line like any other.
 
 
 class _Parser(argparse.ArgumentParser):
@@ -28,6 +25,10 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _cmd_evaluate(args: argparse.Namespace) -> int:
+    from .files import load
+    from .model.metrics import evaluate, operating_point
+    from .report import json_safe, metrics_report
+
     vehicle, design = load(args.file)
     speed, a_y = operating_point(args.speed, args.lateral_acceleration)
     result = evaluate(vehicle, design, speed, a_y)
@@ -42,6 +43,7 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
     from importlib.resources import files
 
     from .optimize import load_study, optimize
+    from .output import output_folder, save_figure, write_json
 
     path = args.study or str(files("rolldesign") / "examples" / "default_study.toml")
     study = load_study(path)
@@ -69,6 +71,8 @@ DEFAULT_SENSITIVITY_METRICS = ("understeer_gradient", "damping_ratio", "natural_
 
 
 def _cmd_sensitivity(args: argparse.Namespace) -> int:
+    from .files import load
+    from .output import output_folder, save_figure, write_json
     from .sensitivity import sensitivity
 
     vehicle, design = load(args.file)
@@ -88,7 +92,10 @@ def _cmd_sensitivity(args: argparse.Namespace) -> int:
 
 
 def _cmd_response(args: argparse.Namespace) -> int:
-    from .report import response_report
+    from .files import load
+    from .model.metrics import operating_point
+    from .output import output_folder, write_json
+    from .report import json_safe, response_report
     from .transient import modes, transient_metrics
 
     vehicle, design = load(args.file)
@@ -116,6 +123,11 @@ def _cmd_response(args: argparse.Namespace) -> int:
 
 
 def _cmd_handling(args: argparse.Namespace) -> int:
+    from .diagram import handling_diagram
+    from .files import load
+    from .model.metrics import operating_point
+    from .units import convert
+
     vehicle, design = load(args.file)
     speed, _ = operating_point(args.speed)
     if args.max_lateral_acceleration is None:
@@ -194,6 +206,8 @@ def _positive_int(text: str) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from .diagram import DEFAULT_POINTS
+
     parser = _Parser(
         prog="rolldesign",
         description="Design a car's roll behaviour (Abe ch. 6 model).",
@@ -286,6 +300,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = build_parser().parse_args(argv)
     except SystemExit as exc:  # argparse: --help (0) or a usage error (2, one line already printed)
         return exc.code if isinstance(exc.code, int) else 2
+    except KeyboardInterrupt:  # while the model loads
+        print("rolldesign: interrupted", file=sys.stderr)
+        return 130
     name = f"rolldesign {args.command}"
     try:
         return args.run(args)

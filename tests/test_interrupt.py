@@ -126,3 +126,26 @@ def test_the_write_pattern_catches_writes():
         assert WRITES.search(line), line
     for line in ("os.open(os.devnull, os.O_WRONLY)", "path.open('rb')", "write_atomic(p, self.to_csv())"):
         assert not WRITES.search(line), line
+
+
+def test_ctrl_c_while_the_model_loads_is_one_line_exit_130():
+    # `import rolldesign` is light (its names load on first use): the command line's own handling
+    # covers the ~0.5 s in which CasADi, pint and the model load
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "rolldesign.cli", "optimize", LONG_STUDY, "--starts", "5000"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    try:
+        time.sleep(0.25)
+        os.killpg(proc.pid, signal.SIGINT)
+        stdout, stderr = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.communicate()
+    assert proc.returncode == 130, stderr
+    assert re.fullmatch(r"rolldesign( optimize)?: interrupted\n", stderr), stderr
+    assert stdout == ""
