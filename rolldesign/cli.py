@@ -309,7 +309,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except RolldesignError as exc:
         if args.debug:
             raise
-        print(f"{name}: error: {one_line(exc)}", file=sys.stderr)
+        message = one_line(exc)
+        car = getattr(args, "file", None)
+        if car and not isinstance(exc, InputError) and str(car) not in message:
+            message = f"{car}: {message}"  # the car in that file has no answer (roll-unstable, beyond its limit)
+        print(f"{name}: error: {message}", file=sys.stderr)
         return 2
     except BrokenPipeError:  # output piped into e.g. `head`: stop quietly
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

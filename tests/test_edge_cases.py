@@ -83,6 +83,6 @@ def test_beyond_the_limit_is_an_error_for_one_car_and_a_flag_for_many(capsys):
         rd.evaluate(vehicle, design, 25.0, 1.01 * limit)
     assert main(["evaluate", str(path), "--speed", "25", "--lateral-acceleration", str(1.01 * limit)]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "beyond the steady-state limit" in err
+    assert err.count("\n") == 1 and "beyond the steady-state limit" in err and str(path) in err
     many = rd.evaluate(vehicle, design, 25.0, np.array([0.5, 1.01]) * limit)
     assert list(many["steady_state_exists"]) == [1.0, 0.0] and math.isnan(many["steer_angle"][1])
