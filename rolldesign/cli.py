@@ -165,16 +165,21 @@ def _cmd_handling(args: argparse.Namespace) -> int:
 MAX_POINTS = 100_000
 
 
-def _points(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-    if value < 2:
-        raise argparse.ArgumentTypeError(f"expected at least 2, got {value}")
-    if value > MAX_POINTS:
-        raise argparse.ArgumentTypeError(f"expected at most {MAX_POINTS}, got {value}")
-    return value
+def _whole_number(minimum: int, maximum: int | None = None):
+    """An argparse type: a whole number in [minimum, maximum], with a one-line message otherwise."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"{value} must be at least {minimum}")
+        if maximum is not None and value > maximum:
+            raise argparse.ArgumentTypeError(f"{value} must be at most {maximum}")
+        return value
+
+    return parse
 
 
 def _quantity(text: str) -> float | str:
@@ -183,26 +188,6 @@ def _quantity(text: str) -> float | str:
         return float(text)
     except ValueError:
         return text
-
-
-def _seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"{value} must be at least 0")
-    return value
-
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{value} must be at least 1")
-    return value
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -238,9 +223,11 @@ def build_parser() -> argparse.ArgumentParser:
     op.add_argument("--json", action="store_true", help="print one JSON object (SI) instead of the report")
     op.add_argument("--out", metavar="DIR", help="write result.json and figures to DIR")
     op.add_argument("--verbose", action="store_true", help="show IPOPT's iteration log")
-    op.add_argument("--starts", type=_positive_int, default=1, help="number of starting points (multi-start)")
-    op.add_argument("--seed", type=_seed, default=0, help="seed of the multi-start points (a whole number >= 0)")
-    op.add_argument("--workers", type=_positive_int, default=1, help="processes for the starts (many starts only)")
+    op.add_argument("--starts", type=_whole_number(1), default=1, help="number of starting points (multi-start)")
+    op.add_argument(
+        "--seed", type=_whole_number(0), default=0, help="seed of the multi-start points (a whole number >= 0)"
+    )
+    op.add_argument("--workers", type=_whole_number(1), default=1, help="processes for the starts (many starts only)")
     op.add_argument(
         "--method",
         choices=("ipopt", "sqp"),
@@ -256,7 +243,7 @@ def build_parser() -> argparse.ArgumentParser:
     se.add_argument("--speed", required=True, type=_quantity, help="forward speed: m/s or a unit string")
     se.add_argument("--lateral-acceleration", default=0.0, type=_quantity, help="m/s^2 or a unit string; default 0")
     se.add_argument("--metrics", help=f"comma-separated metrics (default: {','.join(DEFAULT_SENSITIVITY_METRICS)})")
-    se.add_argument("--top", type=_positive_int, default=12, help="rows per metric (default 12)")
+    se.add_argument("--top", type=_whole_number(1), default=12, help="rows per metric (default 12)")
     se.add_argument("--json", action="store_true", help="all derivatives and elasticities as JSON (SI)")
     se.add_argument("--out", metavar="DIR", help="write sensitivity.json and sensitivity.png to DIR")
     se.set_defaults(run=_cmd_sensitivity)
@@ -282,7 +269,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="last a_y of the diagram: m/s^2 or a unit string ('0.8 g'); default 0.995 of the limit (1 g if linear)",
     )
     hd.add_argument(
-        "--points", default=DEFAULT_POINTS, type=_points, help=f"number of a_y values (default {DEFAULT_POINTS})"
+        "--points",
+        default=DEFAULT_POINTS,
+        type=_whole_number(2, MAX_POINTS),
+        help=f"number of a_y values (default {DEFAULT_POINTS})",
     )
     hd.set_defaults(run=_cmd_handling)
     return parser

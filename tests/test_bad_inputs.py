@@ -285,8 +285,11 @@ ARG_CASES = [
         ["handling", CAR_PATH, "--speed", "20", "--out", "h", "--max-lateral-acceleration", "0"],
         r"--max-lateral-acceleration = 0\.0: expected a lateral acceleration > 0",
     ),
-    (["handling", CAR_PATH, "--speed", "20", "--out", "h", "--points", "1"], r"argument --points: expected at least 2"),
-    (["handling", CAR_PATH, "--speed", "20", "--out", "h", "--points", "10000000"], r"expected at most 100000"),
+    (
+        ["handling", CAR_PATH, "--speed", "20", "--out", "h", "--points", "1"],
+        r"argument --points: 1 must be at least 2",
+    ),
+    (["handling", CAR_PATH, "--speed", "20", "--out", "h", "--points", "10000000"], r"10000000 must be at most 100000"),
     (["response", CAR_PATH, "--speed", "0 km/h"], r"speed = '0 km/h': expected a forward speed > 0"),
     (["frobnicate"], r"invalid choice: 'frobnicate'"),
 ]

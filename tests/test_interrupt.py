@@ -27,6 +27,28 @@ def _wait_for(condition, timeout: float) -> bool:
     return False
 
 
+def _interrupted(argv: list[str], started, delay: float) -> tuple[int, str, str]:
+    """Run the command, wait until ``started()`` and ``delay`` more seconds, then Ctrl-C it."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "rolldesign.cli", *argv],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,  # its own process group, like a terminal's foreground job
+    )
+    try:
+        assert _wait_for(started, 60), "the command never started"
+        time.sleep(delay)
+        assert proc.poll() is None, proc.communicate()
+        os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C does: the whole foreground group
+        stdout, stderr = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.communicate()
+    return proc.returncode, stdout, stderr
+
+
 @pytest.mark.parametrize(
     ("delay", "workers"),
     # while building the solver / between and inside solves; with worker processes: while they start
@@ -37,25 +59,9 @@ def test_ctrl_c_during_a_long_optimize_exits_130_and_leaves_no_partial_file(tmp_
     out = tmp_path / "out"
     # thousands of starts take minutes: the run is certainly still solving when SIGINT arrives
     argv = ["optimize", LONG_STUDY, "--starts", "5000", "--out", str(out), "--workers", str(workers)]
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "rolldesign.cli", *argv],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        start_new_session=True,  # its own process group, like a terminal's foreground job
-    )
-    try:
-        # the --out folder is made just before the solves start (inside the command's error handling)
-        assert _wait_for(out.is_dir, 60), "the command never started"
-        time.sleep(delay)
-        assert proc.poll() is None, proc.communicate()
-        os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C does: the whole foreground group
-        stdout, stderr = proc.communicate(timeout=60)
-    finally:
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.communicate()
-    assert proc.returncode == 130, stderr
+    # the --out folder is made just before the solves start (inside the command's error handling)
+    returncode, stdout, stderr = _interrupted(argv, out.is_dir, delay)
+    assert returncode == 130, stderr
     assert stderr == "rolldesign optimize: interrupted\n"
     assert stdout == ""
     files = list(out.iterdir())
@@ -131,21 +137,7 @@ def test_the_write_pattern_catches_writes():
 def test_ctrl_c_while_the_model_loads_is_one_line_exit_130():
     # `import rolldesign` is light (its names load on first use): the command line's own handling
     # covers the ~0.5 s in which CasADi, pint and the model load
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "rolldesign.cli", "optimize", LONG_STUDY, "--starts", "5000"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        start_new_session=True,
-    )
-    try:
-        time.sleep(0.25)
-        os.killpg(proc.pid, signal.SIGINT)
-        stdout, stderr = proc.communicate(timeout=60)
-    finally:
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.communicate()
-    assert proc.returncode == 130, stderr
+    returncode, stdout, stderr = _interrupted(["optimize", LONG_STUDY, "--starts", "5000"], lambda: True, 0.25)
+    assert returncode == 130, stderr
     assert re.fullmatch(r"rolldesign( optimize)?: interrupted\n", stderr), stderr
     assert stdout == ""

@@ -168,7 +168,7 @@ def test_cli_handling_with_a_range_in_g(tmp_path, capsys):
     [
         (["--max-lateral-acceleration", "1.5 g"], "beyond the steady-state limit"),
         (["--max-lateral-acceleration", "1.5 grams"], "lateral_acceleration = '1.5 grams'"),
-        (["--points", "1"], "expected at least 2"),
+        (["--points", "1"], "1 must be at least 2"),
     ],
 )
 def test_cli_handling_bad_input_exits_2_with_one_line(tmp_path, extra, message):
