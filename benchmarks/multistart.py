@@ -43,8 +43,15 @@ def run(starts: int = 64, workers: int = 2, repeats: int = 3) -> dict:
             study = load_study(path)
             optimize(study)  # build in this process (not timed)
             optimize(study, starts=2 * workers, executor=pool)  # and in the workers (not timed)
-            t_serial, serial = _timed(lambda s=study: optimize(s, starts=starts, seed=1), repeats)
-            t_pool, pooled = _timed(lambda s=study: optimize(s, starts=starts, seed=1, executor=pool), repeats)
+            n = repeats * (3 if label == "default" else 1)  # the default study's runs are short: more of them
+            # serial and pooled runs interleaved, so that a slower stretch of the machine hits both alike
+            serial_times, pool_times = [], []
+            for _ in range(n):
+                t, serial = _timed(lambda s=study: optimize(s, starts=starts, seed=1), 1)
+                serial_times.append(t)
+                t, pooled = _timed(lambda s=study: optimize(s, starts=starts, seed=1, executor=pool), 1)
+                pool_times.append(t)
+            t_serial, t_pool = statistics.median(serial_times), statistics.median(pool_times)
             tic = time.perf_counter()
             cold = optimize(study, starts=starts, seed=1, workers=workers)
             t_cold = time.perf_counter() - tic
