@@ -28,16 +28,21 @@ def output_folder(path: str | Path) -> Path:
 
 @contextmanager
 def silenced_output() -> Iterator[None]:
-    """Send what C libraries write to file descriptors 1 and 2 to /dev/null meanwhile (not thread-safe)."""
+    """Discard, meanwhile, what C libraries write to file descriptors 1 and 2 and what CasADi writes
+    through Python's ``sys.stdout`` / ``sys.stderr`` (not thread-safe)."""
     sys.stdout.flush()
     sys.stderr.flush()
     saved = [os.dup(1), os.dup(2)]
     null = os.open(os.devnull, os.O_WRONLY)
+    streams = sys.stdout, sys.stderr
     try:
         os.dup2(null, 1)
         os.dup2(null, 2)
-        yield
+        with open(os.devnull, "w") as discard:
+            sys.stdout = sys.stderr = discard
+            yield
     finally:
+        sys.stdout, sys.stderr = streams
         os.dup2(saved[0], 1)
         os.dup2(saved[1], 2)
         for fd in (*saved, null):

@@ -68,3 +68,26 @@ def test_a_solved_study_is_optimal(capsys):
     assert main(["optimize", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert (data["success"], data["optimal"], data["design_status"]) == (True, True, "optimal")
+
+
+def test_nan_at_the_starting_point_is_reported_as_such(capfd):
+    from conftest import textbook_car
+
+    from rolldesign.optimize import Study, Target, Variable
+
+    # an oversteering car read above its critical speed: natural_frequency is undefined at the start
+    vehicle, design = textbook_car(cornering_stiffness_rear=30e3, camber_stiffness_front=0.0, camber_stiffness_rear=0.0)
+    critical = rd.evaluate(vehicle, design, 10.0)["critical_speed"]
+    study = Study(
+        vehicle,
+        design,
+        variables=(Variable("roll_steer_rear", -0.01, 0.01),),
+        targets=(Target("natural_frequency", "1 Hz", speed=1.5 * critical),),
+    )
+    result = optimize(study)
+    assert not result.success and result.status == "Invalid_Number_Detected" and result.iterations == 0
+    assert result.message.startswith("IPOPT stopped at the starting point (Invalid_Number_Detected)")
+    assert "NOT an optimum" in result.message and "P'^2 <= 0" in result.message
+    assert result.design_status.startswith("not optimal")
+    assert result.to_dict()["targets"][0]["achieved"] is None  # undefined, not a number
+    assert capfd.readouterr().err == ""  # CasADi's "Failed to calculate multipliers" warning is not shown

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import time
+from contextlib import nullcontext
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import TYPE_CHECKING
@@ -203,7 +204,10 @@ def run_ipopt(problem: Problem, numbers: Numbers, z0: np.ndarray, verbose: bool)
     with deferred_interrupt():  # also around building the solver (the first call): CasADi may swallow it there
         solver = problem.verbose_solver if verbose else problem.solver
         tic = time.perf_counter()
-        out = solver(x0=z0, p=numbers.p, lbx=0.0, ubx=1.0, lbg=numbers.lbg, ubg=numbers.ubg)
+        # quiet means quiet: CasADi also warns on stderr after a failed solve ("Failed to calculate
+        # multipliers"); the Result reports the failure
+        with nullcontext() if verbose else silenced_output():
+            out = solver(x0=z0, p=numbers.p, lbx=0.0, ubx=1.0, lbg=numbers.lbg, ubg=numbers.ubg)
     elapsed = time.perf_counter() - tic
     return _solve_of(solver, out, elapsed)
 

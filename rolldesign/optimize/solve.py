@@ -318,6 +318,15 @@ def _result(
         message = ""
     elif conflicts and elastic is not None:
         message = diagnosis.conflict_message(study, constraints, conflicts, z)
+    elif run.status == "Invalid_Number_Detected" and iterate_feasible:
+        where = "at the starting point" if run.iterations == 0 else f"after {run.iterations} iterations"
+        message = (
+            f"IPOPT stopped {where} (Invalid_Number_Detected): a metric the study reads is undefined (NaN) "
+            "there, e.g. natural_frequency or damping_ratio where P'^2 <= 0 (at or above the critical speed), "
+            "or a metric at a lateral acceleration beyond the tyres' limit; "
+            "the design shown is that point, NOT an optimum: start where the metrics exist (other bounds, "
+            "more starts)"
+        )
     elif not run.converged and iterate_feasible:
         message = (
             f"IPOPT did not converge ({run.status}): the design shown is its last iterate, which meets every "
