@@ -117,12 +117,14 @@ def batch_shape(*values: object, names: tuple[str, ...] | None = None) -> tuple[
     InputError
         When the arrays do not broadcast together (``names`` label them in the message).
     """
-    shapes = [np.shape(value) for value in values]
+    shapes = [(i, value.shape) for i, value in enumerate(values) if isinstance(value, np.ndarray)]
+    if not shapes:
+        return ()
     try:
-        return np.broadcast_shapes(*shapes)
+        return np.broadcast_shapes(*(shape for _, shape in shapes))
     except ValueError:
         labels = names or tuple(f"value {i}" for i in range(len(values)))
-        listed = ", ".join(f"{label} {shape}" for label, shape in zip(labels, shapes) if shape)
+        listed = ", ".join(f"{labels[i]} {shape}" for i, shape in shapes if shape)
         raise InputError(f"array shapes do not broadcast together: {listed}") from None
 
 

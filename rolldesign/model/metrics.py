@@ -366,14 +366,14 @@ def evaluate(
     kind = tyre_kind(vehicle)
     wanted = _wanted(kind, metrics)
     tyre = () if vehicle.tyre is None else (vehicle.tyre.front, vehicle.tyre.rear)
-    shape = batch_shape(
+    values = (
         speed,
         a_y,
         *(getattr(x, n) for x in (vehicle, design) for n in x.field_names()),
         *(getattr(t, n) for t in tyre for n in t.field_names()),
     )
-    batch = any(np.ndim(x) for x in (speed, a_y)) or bool(vehicle.shape or design.shape)
-    batch = batch or any(t.shape for t in tyre)
+    shape = batch_shape(*values)
+    batch = any(isinstance(x, np.ndarray) for x in values)  # (a 1-element array is a batch of one)
     raw = _raw(vehicle, design, speed, a_y, _needed(kind, wanted), batch, progress)
     flags = _flag(raw, kind, wanted, speed, vehicle, design, a_y, batch)
     if batch:
@@ -502,10 +502,11 @@ def flag_transient(result: dict[str, Any]) -> dict[str, Any]:
     stable = converged & (np.asarray(result["max_real_eigenvalue"]) < 0)
     scalar = consistent.ndim == 0
     for names, keep in (((*MODE_METRICS, *RESPONSE_METRICS), converged), (RESPONSE_METRICS, stable)):
+        if keep.all():
+            continue
         for name in names:
             if name in result:
-                value = np.where(keep, result[name], math.nan)
-                result[name] = float(value) if scalar else value
+                result[name] = math.nan if scalar else np.where(keep, result[name], math.nan)
     flags = {"roll_inertia_consistent": consistent, "modes_converged": converged, "directionally_stable": stable}
     # searched on bounded grids (step.MAX_TIME, frequency.GRID): e.g. just below an oversteering car's
     # critical speed the yaw rate rises too slowly and the bandwidth falls below 0.01 Hz
