@@ -201,3 +201,27 @@ def test_steady_state_metrics_constant_lists_every_closed_form_metric():
     transient = {*MODE_METRICS, *RESPONSE_METRICS, "mode_residual", "yaw_mode_participation", "reduced_roll_inertia"}
     assert set(STEADY_STATE_METRICS) == set(rd.METRICS) - transient
     assert len(STEADY_STATE_METRICS) == 30
+
+
+def test_threaded_bulk_evaluation_is_bit_identical_to_one_thread(sedan, monkeypatch):
+    from rolldesign import vectorize
+
+    vehicle, design = sedan
+    rng = np.random.default_rng(3)
+    n = 3 * vectorize.CHUNK + 17  # several chunks, a ragged last one: the threaded path
+    many = design.replace(
+        roll_stiffness_front=rng.uniform(2e4, 9e4, n), roll_centre_height_rear=rng.uniform(0.0, 0.2, n)
+    )
+    monkeypatch.setattr(vectorize, "THREADS", 2)
+    threaded = rd.evaluate(vehicle, many, 30.0, "0.4 g", metrics=STEADY_STATE_METRICS)
+    monkeypatch.setattr(vectorize, "THREADS", 1)
+    serial = rd.evaluate(vehicle, many, 30.0, "0.4 g", metrics=STEADY_STATE_METRICS)
+    for name in threaded:
+        np.testing.assert_array_equal(threaded[name], serial[name], err_msg=name)
+    k = n - 1  # a design in the last chunk equals its single-car evaluation
+    one = design.replace(
+        roll_stiffness_front=float(many.roll_stiffness_front[k]),
+        roll_centre_height_rear=float(many.roll_centre_height_rear[k]),
+    )
+    single = rd.evaluate(vehicle, one, 30.0, "0.4 g", metrics=STEADY_STATE_METRICS)
+    assert all(_same(single[name], float(threaded[name][k]), rtol=0) for name in single)
