@@ -7,7 +7,6 @@ from collections.abc import Mapping
 from functools import cache
 
 from .model.metrics import FLAGS, METRICS, TYRE_METRICS
-from .params import Design
 from .units import convert
 
 
@@ -82,16 +81,6 @@ _NOTED = {
     "wheel_lift_front",
     "wheel_lift_rear",
 }
-
-
-def design_rows(design: Design) -> list[tuple[str, str, str, str]]:
-    """(field, value, display unit, description) of a design, in display units."""
-    rows = []
-    for name in Design.field_names():
-        info = Design.field_info(name)
-        shown = display_value(getattr(design, name), info["unit"], info["display"])
-        rows.append((name, format_number(shown), info["display"], info["description"]))
-    return rows
 
 
 def json_safe(values: Mapping[str, float]) -> dict[str, float | None]:

@@ -117,10 +117,6 @@ class Sensitivity:
         }
 
 
-def _json_number(value: float) -> float | None:
-    return float(value) if np.isfinite(value) else None
-
-
 def sensitivity(
     vehicle: Vehicle,
     design: Design,

@@ -29,8 +29,8 @@ from .model.symbols import design_values, vehicle_values
 from .model.three_dof import StateSpace, state_space
 from .params import Design, Vehicle
 
-TRANSIENT_METRICS = (*MODE_METRICS, *RESPONSE_METRICS)
-OUTPUT_UNITS = {"yaw_rate": "1/s", "lateral_acceleration": "m/s**2", "roll_angle": "", "side_slip": ""}
+#: What `transient_metrics` reports.
+_REPORTED = (*MODE_METRICS, *RESPONSE_METRICS)
 
 
 @dataclass(frozen=True)
@@ -123,7 +123,7 @@ def transient_metrics(vehicle: Vehicle, design: Design, speed: object) -> dict[s
             f"at V = {speed:g} m/s the car is unstable (largest real eigenvalue "
             f"{values['max_real_eigenvalue']:.4g} 1/s >= 0): it has no steady state, so no step or frequency metric"
         )
-    return {name: values[name] for name in TRANSIENT_METRICS}
+    return {name: values[name] for name in _REPORTED}
 
 
 def equivalent_two_dof(vehicle: Vehicle, design: Design, speed: object) -> StateSpace:

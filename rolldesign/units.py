@@ -56,7 +56,7 @@ def to_si(value: object, unit: str, field: str) -> float:
     InputError
         For booleans, non-numbers, unparsable strings, wrong dimensions and NaN/inf.
     """
-    if isinstance(value, bool) or not isinstance(value, (numbers.Real, str)) or type(value).__name__ == "bool_":
+    if isinstance(value, bool) or not isinstance(value, (numbers.Real, str)):
         raise InputError(f"{field} = {value!r}: expected a number (SI, {unit}) or a unit string")
     if isinstance(value, str):
         try:

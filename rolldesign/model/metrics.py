@@ -21,7 +21,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from ..errors import ConvergenceError, InputError, LimitExceededError, RollInstabilityError
+from ..errors import ConvergenceError, InputError, LimitExceededError, RollInstabilityError, suggest
 from ..interrupts import deferred_interrupt
 from ..params import Design, Vehicle, batch_shape, checked
 from ..units import convert
@@ -34,6 +34,7 @@ from .registry import (
     MODE_METRICS,
     RESPONSE_METRICS,
     STEADY_STATE_METRICS,
+    TRANSIENT_METRICS,
     TYRE_METRICS,
     Metric,
     metric_info,
@@ -197,8 +198,6 @@ FLAGS = {
     "wheel_lift_rear": "tyres: an inner rear tyre has lifted",
 }
 
-_TRANSIENT = {*MODE_METRICS, *RESPONSE_METRICS, "mode_residual", "yaw_mode_participation"}
-
 
 def model_for(vehicle: Vehicle) -> CompiledModel:
     """The compiled model that describes ``vehicle`` (by its tyre model)."""
@@ -240,20 +239,14 @@ def _wanted(kind: str, metrics: Sequence[str] | None) -> tuple[str, ...]:
         metrics = [metrics]
     for name in metrics:
         if name not in names:
-            raise InputError(f"metrics: unknown metric {name!r} for {kind} tyres{_suggest(name, names)}")
+            raise InputError(f"metrics: unknown metric {name!r} for {kind} tyres{suggest(name, names)}")
     return tuple(dict.fromkeys(metrics))
-
-
-def _suggest(name: str, names: Sequence[str]) -> str:
-    from ..files import suggest
-
-    return suggest(name, names)
 
 
 def _needed(kind: str, wanted: tuple[str, ...]) -> tuple[str, ...]:
     """The metrics to compute: those asked for and those the flags read."""
     extra = ["effective_roll_stiffness", "equivalent_stability_factor", "natural_frequency_squared"]
-    if _TRANSIENT & set(wanted):
+    if TRANSIENT_METRICS & set(wanted):
         extra += ["reduced_roll_inertia", "mode_residual", "max_real_eigenvalue"]
     if kind == "load_sensitive":
         extra += ["lateral_acceleration_limit", "limit_balance", *_WHEEL_LOADS]
@@ -273,16 +266,12 @@ def _diagnostics_replay() -> NumpyFunction:
     return NumpyFunction(_diagnostics_function())
 
 
-def _rows(vehicle: Vehicle, design: Design) -> tuple[list, list, list]:
-    vehicle_rows = [getattr(vehicle, name) for name in Vehicle.field_names()]
-    tyre_rows = [] if vehicle.tyre is None else vehicle.tyre.values()
-    return vehicle_rows, [getattr(design, name) for name in Design.field_names()], tyre_rows
+def _raw(kind: str, rows: tuple, speed, a_y, names: tuple[str, ...], batch: bool, progress=None) -> dict[str, Any]:
+    """Metric values: floats for one car (the casadi Function), arrays for many (its numpy replay).
 
-
-def _raw(vehicle, design, speed, a_y, names: tuple[str, ...], batch: bool, progress=None) -> dict[str, Any]:
-    """Metric values: floats for one car (the casadi Function), arrays for many (its numpy replay)."""
-    kind = tyre_kind(vehicle)
-    v, d, tyre = _rows(vehicle, design)
+    ``rows`` are the vehicle, design and tyre values (`vehicle_values`, `design_values`, `tyre_values`).
+    """
+    v, d, tyre = rows
     if batch:
         out = _replay(kind, names).rows(v, d, [speed], [a_y], tyre, progress=progress)[0]
     else:
@@ -290,9 +279,9 @@ def _raw(vehicle, design, speed, a_y, names: tuple[str, ...], batch: bool, progr
     return dict(zip(names, out))
 
 
-def _diagnostics(vehicle, design, a_y, batch: bool) -> np.ndarray:
+def _diagnostics(rows: tuple, a_y, batch: bool) -> np.ndarray:
     """Scaled residuals of the load-sensitive steady state: rows slip (2), limit (4), curvature (2)."""
-    v, d, tyre = _rows(vehicle, design)
+    v, d, tyre = rows
     if batch:
         return _diagnostics_replay().rows(v, d, [a_y], tyre)[0]
     return np.asarray(_diagnostics_function()(v, d, a_y, tyre)).reshape(-1, 1)
@@ -365,17 +354,12 @@ def evaluate(
     speed, a_y = operating_point(speed, lateral_acceleration)
     kind = tyre_kind(vehicle)
     wanted = _wanted(kind, metrics)
-    tyre = () if vehicle.tyre is None else (vehicle.tyre.front, vehicle.tyre.rear)
-    values = (
-        speed,
-        a_y,
-        *(getattr(x, n) for x in (vehicle, design) for n in x.field_names()),
-        *(getattr(t, n) for t in tyre for n in t.field_names()),
-    )
+    rows = (vehicle_values(vehicle), design_values(design), tyre_values(vehicle))
+    values = (speed, a_y, *(x for row in rows for x in row))
     shape = batch_shape(*values)
     batch = any(isinstance(x, np.ndarray) for x in values)  # (a 1-element array is a batch of one)
-    raw = _raw(vehicle, design, speed, a_y, _needed(kind, wanted), batch, progress)
-    flags = _flag(raw, kind, wanted, speed, vehicle, design, a_y, batch)
+    raw = _raw(kind, rows, speed, a_y, _needed(kind, wanted), batch, progress)
+    flags = _flag(raw, kind, wanted, speed, rows, a_y, batch)
     if batch:
         result = {name: np.broadcast_to(raw[name], shape) for name in wanted}
         return result | {name: np.broadcast_to(np.asarray(flag, dtype=float), shape) for name, flag in flags.items()}
@@ -389,7 +373,7 @@ def evaluate(
     return result | {name: float(flag) for name, flag in flags.items()}
 
 
-def _flag(raw: dict, kind: str, wanted, speed, vehicle, design, a_y, batch: bool) -> dict[str, Any]:
+def _flag(raw: dict, kind: str, wanted, speed, rows: tuple, a_y, batch: bool) -> dict[str, Any]:
     """Compute the flags of `FLAGS` and blank (NaN) in ``raw`` what each 0 invalidates."""
 
     def blank(names, keep) -> None:
@@ -412,10 +396,10 @@ def _flag(raw: dict, kind: str, wanted, speed, vehicle, design, a_y, batch: bool
     oscillatory = raw["natural_frequency_squared"] > 0
     flags["oscillatory_yaw_mode"] = oscillatory
     blank(["natural_frequency", "damping_ratio"], oscillatory)
-    if _TRANSIENT & set(wanted):
+    if TRANSIENT_METRICS & set(wanted):
         flags |= flag_transient(raw)
     if kind == "load_sensitive":
-        residual = _diagnostics(vehicle, design, a_y, batch)
+        residual = _diagnostics(rows, a_y, batch)
         slip, limit, curvature = residual[:2], residual[2:6], residual[6:]
         limit_ok = np.all(np.abs(limit) < CONVERGENCE_TOLERANCE, axis=0) & np.all(curvature < 0, axis=0)
         exists = np.abs(a_y) <= raw["lateral_acceleration_limit"]
@@ -425,7 +409,7 @@ def _flag(raw: dict, kind: str, wanted, speed, vehicle, design, a_y, batch: bool
             raw["_limit_residual"], raw["_slip_ok"], raw["_limit_ok"] = np.abs(limit).max(), slip_ok, limit_ok
         flags["steady_state_exists"] = exists & limit_ok
         flags["steady_state_converged"] = limit_ok & slip_ok
-        per_a_y = [n for n in raw if n in _PER_A_Y]
+        per_a_y = [n for n in raw if n in _per_a_y()]
         blank([n for n in raw if n in TYRE_METRICS or n in per_a_y], limit_ok)
         blank(per_a_y, exists & slip_ok)
         for axle in ("front", "rear"):
@@ -434,24 +418,10 @@ def _flag(raw: dict, kind: str, wanted, speed, vehicle, design, a_y, batch: bool
     return flags
 
 
-#: Metrics of the load-sensitive kind that depend on a_y (undefined where there is no steady state).
-_PER_A_Y = {
-    "roll_angle",
-    "steer_angle",
-    "front_slip_angle",
-    "rear_slip_angle",
-    "side_slip_angle",
-    "understeer_gradient",
-    "understeer_angle",
-    "inner_wheel_load_front",
-    "inner_wheel_load_rear",
-    "outer_wheel_load_front",
-    "outer_wheel_load_rear",
-    "wheel_lift_margin_front",
-    "wheel_lift_margin_rear",
-    "equivalent_cornering_stiffness_front",
-    "equivalent_cornering_stiffness_rear",
-}
+@cache
+def _per_a_y() -> frozenset[str]:
+    """Metrics of the load-sensitive kind that depend on a_y (undefined where there is no steady state)."""
+    return frozenset(name for name, m in registry("load_sensitive").items() if m.needs_lateral_acceleration)
 
 
 def _raise_for_steady_state(a_y: float, raw: dict, flags: dict) -> None:

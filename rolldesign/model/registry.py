@@ -370,12 +370,13 @@ RESPONSE_METRICS = (
     "yaw_rate_phase_lag_1hz",
 )
 
+#: Metrics computed from the 3-DOF modal factorisation (undefined where it did not converge).
+TRANSIENT_METRICS = frozenset({*MODE_METRICS, *RESPONSE_METRICS, "mode_residual", "yaw_mode_participation"})
+
 #: The closed-form steady-state metrics of the linear model (theory sections 2-7): every metric of
-#: `METRICS` except the 3-DOF transient ones. Cheap: bulk evaluation runs at about 10^7 designs/s.
+#: `METRICS` except the 3-DOF ones. Cheap: bulk evaluation runs at about 10^7 designs/s.
 STEADY_STATE_METRICS: tuple[str, ...] = tuple(
-    name
-    for name in METRICS
-    if name not in {*MODE_METRICS, *RESPONSE_METRICS, "mode_residual", "yaw_mode_participation", "reduced_roll_inertia"}
+    name for name in METRICS if name not in TRANSIENT_METRICS and name != "reduced_roll_inertia"
 )
 
 _TYRE_REGISTRY: tuple[Metric, ...] = (

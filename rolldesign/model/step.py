@@ -166,7 +166,6 @@ def step_metrics(v, d, speed) -> dict[str, Expr]:
         "yaw_rate_peak_time": peak_time,
         "yaw_rate_overshoot": overshoot,
         "roll_angle_overshoot": roll_overshoot,
-        "step_yaw_rate_steady": yaw_rate.steady,
     }
     _CACHE.append((key, value))
     del _CACHE[:-4]

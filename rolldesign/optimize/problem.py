@@ -104,7 +104,6 @@ class Problem:
         Problem.builds += 1
         self.structure = structure
         model = compiled_model(structure.kind)
-        self.model = model
         n, nt, nc = len(structure.variables), len(structure.targets), len(structure.constraints)
         reads = nt + nc + (1 if structure.objective_metric else 0)
         self.params = P = _Parameters(
