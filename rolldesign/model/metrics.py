@@ -54,13 +54,23 @@ def _tyre_inputs(kind: str) -> tuple[object, ca.SX]:
 def expressions(kind: str = "linear") -> dict[str, ca.SX]:
     """SX expression of every metric of a tyre model kind in the model symbols (built once)."""
     s = symbols()
-    tyre, _ = _tyre_inputs(kind)
-    steady = nonlinear.SteadyState(s.vehicle, s.design, tyre, s.lateral_acceleration) if tyre else None
+    steady = _steady_state(kind)
     result = {}
     for name, metric in registry(kind).items():
         args = (s.vehicle, s.design, s.speed, s.lateral_acceleration)
         result[name] = ca.SX(metric.expression(*args, steady) if metric.tyre else metric.expression(*args))
     return result
+
+
+@cache
+def _steady_state(kind: str) -> nonlinear.SteadyState | None:
+    """The symbolic load-sensitive steady state (None for linear tyres): one graph, shared by every
+    metric that reads it and by the convergence residuals `evaluate` checks."""
+    tyre, _ = _tyre_inputs(kind)
+    if tyre is None:
+        return None
+    s = symbols()
+    return nonlinear.SteadyState(s.vehicle, s.design, tyre, s.lateral_acceleration)
 
 
 @dataclass(frozen=True)
@@ -156,22 +166,6 @@ def _compile(kind: str) -> CompiledModel:
     )
 
 
-@cache
-def _diagnostics_function() -> ca.Function:
-    """(vehicle, design, a_y, tyre) -> convergence residuals of the load-sensitive steady state."""
-    s = symbols()
-    names, tyre = tyre_symbols()
-    steady = nonlinear.SteadyState(s.vehicle, s.design, names, s.lateral_acceleration)
-    return ca.Function(
-        "rolldesign_tyre_diagnostics",
-        [s.vehicle_vector, s.design_vector, s.lateral_acceleration, tyre],
-        [steady.diagnostics()],
-        ["vehicle", "design", "lateral_acceleration", "tyre"],
-        ["residuals"],
-        CSE,
-    )
-
-
 #: Largest scaled residual `evaluate` accepts from the unrolled Newton solves.
 CONVERGENCE_TOLERANCE = 1e-7
 
@@ -257,34 +251,46 @@ _WHEEL_LOADS = ("inner_wheel_load_front", "outer_wheel_load_front", "inner_wheel
 
 
 @cache
-def _replay(kind: str, names: tuple[str, ...]) -> NumpyFunction:
-    return NumpyFunction(compiled_model(kind).subset(names))
+def _evaluation(kind: str, names: tuple[str, ...]) -> ca.Function:
+    """(vehicle, design, speed, a_y, tyre) -> (``names``' metrics, steady-state residuals), one CSE graph.
+
+    With load-sensitive tyres the second output holds the scaled residuals of the steady state the
+    metrics were read from: rows slip (2), limit (4), curvature (2) (empty for linear tyres).
+    """
+    s = symbols()
+    _, tyre = _tyre_inputs(kind)
+    exprs = expressions(kind)
+    steady = _steady_state(kind)
+    residuals = ca.SX(0, 1) if steady is None else steady.diagnostics()
+    with deferred_interrupt():  # building runs in CasADi's C++, which may drop a Ctrl-C
+        return ca.Function(
+            "rolldesign_evaluation",
+            [s.vehicle_vector, s.design_vector, s.speed, s.lateral_acceleration, tyre],
+            [ca.vertcat(*(exprs[n] for n in names)), residuals],
+            ["vehicle", "design", "speed", "lateral_acceleration", "tyre"],
+            ["metrics", "residuals"],
+            CSE,
+        )
 
 
 @cache
-def _diagnostics_replay() -> NumpyFunction:
-    return NumpyFunction(_diagnostics_function())
+def _replay(kind: str, names: tuple[str, ...]) -> NumpyFunction:
+    return NumpyFunction(_evaluation(kind, names))
 
 
-def _raw(kind: str, rows: tuple, speed, a_y, names: tuple[str, ...], batch: bool, progress=None) -> dict[str, Any]:
-    """Metric values: floats for one car (the casadi Function), arrays for many (its numpy replay).
-
-    ``rows`` are the vehicle, design and tyre values (`vehicle_values`, `design_values`, `tyre_values`).
-    """
+def _raw(
+    kind: str, rows: tuple, speed, a_y, names: tuple[str, ...], batch: bool, progress=None
+) -> tuple[dict[str, Any], np.ndarray]:
+    """Metric values and steady-state residuals: floats for one car (the casadi Function), arrays for
+    many (its numpy replay). ``rows`` are the vehicle, design and tyre values (`vehicle_values`,
+    `design_values`, `tyre_values`)."""
     v, d, tyre = rows
     if batch:
-        out = _replay(kind, names).rows(v, d, [speed], [a_y], tyre, progress=progress)[0]
+        out, residuals = _replay(kind, names).rows(v, d, [speed], [a_y], tyre, progress=progress)
     else:
-        out = np.asarray(compiled_model(kind).subset(names)(v, d, speed, a_y, tyre)).ravel()
-    return dict(zip(names, out))
-
-
-def _diagnostics(rows: tuple, a_y, batch: bool) -> np.ndarray:
-    """Scaled residuals of the load-sensitive steady state: rows slip (2), limit (4), curvature (2)."""
-    v, d, tyre = rows
-    if batch:
-        return _diagnostics_replay().rows(v, d, [a_y], tyre)[0]
-    return np.asarray(_diagnostics_function()(v, d, a_y, tyre)).reshape(-1, 1)
+        out, residuals = (np.asarray(x) for x in _evaluation(kind, names)(v, d, speed, a_y, tyre))
+        out = out.ravel()
+    return dict(zip(names, out)), residuals
 
 
 def evaluate(
@@ -358,8 +364,8 @@ def evaluate(
     values = (speed, a_y, *(x for row in rows for x in row))
     shape = batch_shape(*values)
     batch = any(isinstance(x, np.ndarray) for x in values)  # (a 1-element array is a batch of one)
-    raw = _raw(kind, rows, speed, a_y, _needed(kind, wanted), batch, progress)
-    flags = _flag(raw, kind, wanted, speed, rows, a_y, batch)
+    raw, residuals = _raw(kind, rows, speed, a_y, _needed(kind, wanted), batch, progress)
+    flags = _flag(raw, kind, wanted, speed, residuals, a_y, batch)
     if batch:
         result = {name: np.broadcast_to(raw[name], shape) for name in wanted}
         return result | {name: np.broadcast_to(np.asarray(flag, dtype=float), shape) for name, flag in flags.items()}
@@ -373,7 +379,7 @@ def evaluate(
     return result | {name: float(flag) for name, flag in flags.items()}
 
 
-def _flag(raw: dict, kind: str, wanted, speed, rows: tuple, a_y, batch: bool) -> dict[str, Any]:
+def _flag(raw: dict, kind: str, wanted, speed, residuals: np.ndarray, a_y, batch: bool) -> dict[str, Any]:
     """Compute the flags of `FLAGS` and blank (NaN) in ``raw`` what each 0 invalidates."""
 
     def blank(names, keep) -> None:
@@ -399,8 +405,7 @@ def _flag(raw: dict, kind: str, wanted, speed, rows: tuple, a_y, batch: bool) ->
     if TRANSIENT_METRICS & set(wanted):
         flags |= flag_transient(raw)
     if kind == "load_sensitive":
-        residual = _diagnostics(rows, a_y, batch)
-        slip, limit, curvature = residual[:2], residual[2:6], residual[6:]
+        slip, limit, curvature = residuals[:2], residuals[2:6], residuals[6:]
         limit_ok = np.all(np.abs(limit) < CONVERGENCE_TOLERANCE, axis=0) & np.all(curvature < 0, axis=0)
         exists = np.abs(a_y) <= raw["lateral_acceleration_limit"]
         slip_ok = np.all(np.abs(slip) < CONVERGENCE_TOLERANCE, axis=0)
