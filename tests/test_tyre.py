@@ -245,10 +245,20 @@ def axle_capacity(vehicle, design, axle, a_y) -> tuple[float, float]:
     def force(slip):
         return sum(tyre.lateral_force(t, k, kc, static, load, slip, camber) for load in loads)
 
-    grid = np.linspace(-0.5, 3.0, 701)  # peak slips of stiff-loaded, low-C tyres can exceed 1 rad
-    best = grid[np.argmax([force(s) for s in grid])]
-    refined = minimize_scalar(
-        lambda s: -force(s), bounds=(best - 5e-3, best + 5e-3), method="bounded", options={"xatol": 1e-10}
+    # peak slips of heavily loaded, low-C tyres exceed 1 rad (C = 1.1: B alpha* = tan(pi / 2.2) ~ 7),
+    # beyond 3 rad in the hypothesis sample; a grid ending at 3 rad missed them by 1e-5 of the force
+    grid = np.linspace(-0.5, 6.0, 1301)
+    values = np.array([force(s) for s in grid])
+    # refine every local maximum of the grid (the two tyres' curves can add up to two peaks)
+    peaks = [i for i in range(1, len(grid) - 1) if values[i] >= values[i - 1] and values[i] >= values[i + 1]]
+    refined = min(
+        (
+            minimize_scalar(
+                lambda s: -force(s), bounds=(grid[i - 1], grid[i + 1]), method="bounded", options={"xatol": 1e-10}
+            )
+            for i in peaks
+        ),
+        key=lambda r: r.fun,
     )
     return -refined.fun, m * a_y * arm / l
 
