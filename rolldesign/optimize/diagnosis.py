@@ -8,11 +8,10 @@ import math
 import numpy as np
 
 from ..errors import RolldesignError
-from ..interrupts import deferred_interrupt
 from ..model.metrics import metric_info
 from ..params import Design, Vehicle
 from ..units import convert
-from .numbers import CONSTRAINT_TOLERANCE, Numbers, Solve, baseline_read, decode, snap
+from .numbers import CONSTRAINT_TOLERANCE, Numbers, Solve, baseline_read, call_solver, decode, snap
 from .problem import Problem
 from .result import ConstraintResult, RequirementSensitivity, TargetResult
 from .study import OperatingPoint, Study
@@ -108,16 +107,16 @@ def elastic_design(problem: Problem, numbers: Numbers, z0: np.ndarray) -> np.nda
     """The design of least total (scaled) constraint violation; None if even that fails."""
     nc = problem.n_constraints
     x0 = np.concatenate([z0, np.zeros(2 * nc)])
-    with deferred_interrupt():
-        solver = problem.elastic_solver
-        out = solver(
-            x0=x0,
-            p=numbers.p,
-            lbx=[0.0] * len(x0),
-            ubx=[1.0] * len(z0) + [math.inf] * 2 * nc,
-            lbg=numbers.lbg,
-            ubg=numbers.ubg,
-        )
+    solver = problem.elastic_solver
+    out, _ = call_solver(
+        solver,
+        x0=x0,
+        p=numbers.p,
+        lbx=[0.0] * len(x0),
+        ubx=[1.0] * len(z0) + [math.inf] * 2 * nc,
+        lbg=numbers.lbg,
+        ubg=numbers.ubg,
+    )
     if not solver.stats()["success"]:
         return None
     z = np.asarray(out["x"]).ravel()[: len(z0)]

@@ -182,16 +182,6 @@ def snap(z: np.ndarray) -> np.ndarray:
 METHODS = ("ipopt", "sqp")
 
 
-def run_solver(problem: Problem, numbers: Numbers, z0: np.ndarray, verbose: bool, method: str = "ipopt") -> Solve:
-    """One solve from ``z0``: IPOPT, or (``method="sqp"``) SQP first and IPOPT from ``z0`` if it fails."""
-    if method == "ipopt" or verbose:
-        return run_ipopt(problem, numbers, z0, verbose)
-    first = run_sqp(problem, numbers, z0)
-    if first.converged:
-        return first
-    return fallback(first, run_ipopt(problem, numbers, z0, False))
-
-
 def fallback(sqp: Solve, ipopt: Solve) -> Solve:
     """IPOPT's solve after a failed SQP attempt; the status, iterations and time record both."""
     ipopt.solver = f"ipopt after sqpmethod ({sqp.status})"
@@ -200,29 +190,33 @@ def fallback(sqp: Solve, ipopt: Solve) -> Solve:
     return ipopt
 
 
-def run_ipopt(problem: Problem, numbers: Numbers, z0: np.ndarray, verbose: bool) -> Solve:
-    with deferred_interrupt():  # also around building the solver (the first call): CasADi may swallow it there
-        solver = problem.verbose_solver if verbose else problem.solver
+def call_solver(solver, quiet: bool = True, **arguments) -> tuple[dict, float]:
+    """One call of a built nlpsol: its outputs and wall time [s].
+
+    Ctrl-C is held during the call (CasADi would turn it into a failed solve). ``quiet`` discards what
+    the solver prints: qpOASES' messages, and CasADi's warning after a failed solve ("Failed to
+    calculate multipliers"); the Result reports the failure.
+    """
+    with deferred_interrupt(), silenced_output() if quiet else nullcontext():
         tic = time.perf_counter()
-        # quiet means quiet: CasADi also warns on stderr after a failed solve ("Failed to calculate
-        # multipliers"); the Result reports the failure
-        with nullcontext() if verbose else silenced_output():
-            out = solver(x0=z0, p=numbers.p, lbx=0.0, ubx=1.0, lbg=numbers.lbg, ubg=numbers.ubg)
-    elapsed = time.perf_counter() - tic
-    return _solve_of(solver, out, elapsed)
+        out = solver(**arguments)
+        return out, time.perf_counter() - tic
+
+
+def run_ipopt(problem: Problem, numbers: Numbers, z0: np.ndarray, verbose: bool) -> Solve:
+    solver = problem.verbose_solver if verbose else problem.solver
+    return _solve_of(solver, *call_solver(solver, not verbose, **_arguments(numbers, z0)))
 
 
 def run_sqp(problem: Problem, numbers: Numbers, z0: np.ndarray) -> Solve:
-    """One solve with `Problem.sqp_solver` (its C libraries' output silenced)."""
-    with deferred_interrupt():
-        solver = problem.sqp_solver
-        tic = time.perf_counter()
-        with silenced_output():
-            out = solver(x0=z0, p=numbers.p, lbx=0.0, ubx=1.0, lbg=numbers.lbg, ubg=numbers.ubg)
-    elapsed = time.perf_counter() - tic
-    solve = _solve_of(solver, out, elapsed)
+    """One solve with `Problem.sqp_solver`."""
+    solve = _solve_of(problem.sqp_solver, *call_solver(problem.sqp_solver, **_arguments(numbers, z0)))
     solve.solver = "sqpmethod"
     return solve
+
+
+def _arguments(numbers: Numbers, z0: np.ndarray) -> dict:
+    return {"x0": z0, "p": numbers.p, "lbx": 0.0, "ubx": 1.0, "lbg": numbers.lbg, "ubg": numbers.ubg}
 
 
 def _solve_of(solver, out: dict, elapsed: float) -> Solve:

@@ -8,6 +8,7 @@ with the same *structure* (which metrics, which variables) reuses the built IPOP
 
 from __future__ import annotations
 
+from contextlib import nullcontext
 from dataclasses import dataclass
 from functools import cached_property
 from typing import ClassVar
@@ -206,22 +207,22 @@ class Problem:
 
     @cached_property
     def solver(self) -> ca.Function:
-        return self._nlpsol(verbose=False)
+        return _nlpsol("rolldesign_study", "ipopt", self._nlp, self.options(False))
 
     @cached_property
     def verbose_solver(self) -> ca.Function:
-        return self._nlpsol(verbose=True)
+        return _nlpsol("rolldesign_study", "ipopt", self._nlp, self.options(True))
 
-    def _nlpsol(self, verbose: bool) -> ca.Function:
-        nlp = {"x": self.z, "p": self.params.vector, "f": self.f, "g": self.g}
-        return ca.nlpsol("rolldesign_study", "ipopt", nlp, self.options(verbose))
+    @cached_property
+    def _nlp(self) -> dict:
+        return {"x": self.z, "p": self.params.vector, "f": self.f, "g": self.g}
 
     @cached_property
     def sqp_solver(self) -> ca.Function:
         """SQP (CasADi ``sqpmethod``, exact Hessian, qpOASES QPs) on the same NLP: the opt-in fast path.
 
         qpOASES prints a licence banner when built and messages on failed QPs, straight to the file
-        descriptors, so it is built (and run, `numbers.run_sqp`) with them silenced.
+        descriptors, so it is built (and run, `numbers.run_sqp`) quietly.
         """
         options = {
             "qpsol": "qpoases",
@@ -235,9 +236,7 @@ class Problem:
             "print_time": 0,
             "error_on_fail": False,
         }
-        nlp = {"x": self.z, "p": self.params.vector, "f": self.f, "g": self.g}
-        with silenced_output():
-            return ca.nlpsol("rolldesign_study_sqp", "sqpmethod", nlp, options)
+        return _nlpsol("rolldesign_study_sqp", "sqpmethod", self._nlp, options, quiet=True)
 
     @cached_property
     def elastic_solver(self) -> ca.Function:
@@ -247,7 +246,13 @@ class Problem:
         g = ca.vertcat(self.g[:nc] + s_lo - s_hi, self.g[nc:])
         f = ca.sum1(s_lo + s_hi) + 1e-6 * ca.sumsqr(self.z - self.params["start"])
         nlp = {"x": ca.vertcat(self.z, s_lo, s_hi), "p": self.params.vector, "f": f, "g": g}
-        return ca.nlpsol("rolldesign_elastic", "ipopt", nlp, self.options(False))
+        return _nlpsol("rolldesign_elastic", "ipopt", nlp, self.options(False))
+
+
+def _nlpsol(name: str, plugin: str, nlp: dict, options: dict, quiet: bool = False) -> ca.Function:
+    """Build a solver, holding Ctrl-C meanwhile (CasADi's C++ may drop it); ``quiet``: its output discarded."""
+    with deferred_interrupt(), silenced_output() if quiet else nullcontext():
+        return ca.nlpsol(name, plugin, nlp, options)
 
 
 #: Iterations of the SQP fast path before it gives up and IPOPT solves (a failing SQP is slow).

@@ -36,7 +36,7 @@ from .numbers import (
     numbers_of,
     reads,
     run_ipopt,
-    run_solver,
+    run_sqp,
     scaled,
     structure_of,
 )
@@ -145,9 +145,10 @@ def _solve_points(
     for z0 in points:
         if _STOP is not None and _STOP.is_set():  # the parent was interrupted: its answer is not wanted
             break
-        run = run_solver(problem, numbers, z0, verbose, method)
+        sqp = method == "sqp" and not verbose  # (the verbose log is IPOPT's)
+        run = run_sqp(problem, numbers, z0) if sqp else run_ipopt(problem, numbers, z0, verbose)
         feasible = run.converged and diagnosis.feasible(study, problem, numbers, run.z)
-        if run.solver == "sqpmethod" and not feasible:
+        if sqp and not feasible:  # not converged, or a constraint fails on re-evaluation: IPOPT decides
             run = fallback(run, run_ipopt(problem, numbers, z0, False))
             feasible = run.converged and diagnosis.feasible(study, problem, numbers, run.z)
         runs.append((run, feasible))
