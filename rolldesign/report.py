@@ -6,7 +6,7 @@ import math
 from collections.abc import Mapping
 from functools import cache
 
-from .model.metrics import FLAGS, METRICS, TYRE_METRICS
+from .model.metrics import FLAGS, METRICS, MODE_METRICS, TYRE_METRICS
 from .units import convert
 
 
@@ -83,12 +83,14 @@ _NOTED = {
 }
 
 
+def finite_or_none(value):
+    """A NaN/inf float becomes None (JSON has no NaN); anything else is returned as it is."""
+    return None if isinstance(value, float) and not math.isfinite(value) else value
+
+
 def json_safe(values: Mapping[str, float]) -> dict[str, float | None]:
-    """NaN/inf become None (JSON has no NaN)."""
-    return {
-        k: (v if isinstance(v, float) and math.isfinite(v) else None) if isinstance(v, float) else v
-        for k, v in values.items()
-    }
+    """The values with NaN/inf as None (JSON has no NaN)."""
+    return {k: finite_or_none(v) for k, v in values.items()}
 
 
 def response_report(modes, metrics: Mapping[str, float]) -> str:
@@ -111,18 +113,7 @@ def response_report(modes, metrics: Mapping[str, float]) -> str:
         f"largest real eigenvalue {modes.max_real_eigenvalue:.4g} 1/s (stable); "
         f"yaw-mode participation {modes.yaw_mode_participation:.3f} (about 1: nearly pure yaw; 0.5: fully mixed)"
     )
-    names = [
-        n
-        for n in metrics
-        if n
-        not in {
-            "yaw_natural_frequency",
-            "yaw_damping_ratio",
-            "roll_natural_frequency",
-            "roll_damping_ratio",
-            "max_real_eigenvalue",
-        }
-    ]
+    names = [n for n in metrics if n not in MODE_METRICS]
     lines.append(format_table(metric_rows({n: metrics[n] for n in names}), ("metric", "value", "unit", "meaning")))
     if not math.isfinite(metrics["yaw_rate_peak_time"]):
         lines.append("note: the yaw rate does not overshoot its steady state (peak time inf, overshoot 0)")

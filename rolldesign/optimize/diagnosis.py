@@ -10,7 +10,7 @@ import numpy as np
 from ..errors import RolldesignError
 from ..model.metrics import metric_info
 from ..params import Design, Vehicle
-from ..units import convert
+from ..report import display_value
 from .numbers import CONSTRAINT_TOLERANCE, Numbers, Solve, baseline_read, call_solver, decode, snap
 from .problem import Problem
 from .result import ConstraintResult, RequirementSensitivity, TargetResult
@@ -130,13 +130,14 @@ def bound_text(row: ConstraintResult) -> str:
         parts.append(f">= {display_of(row.metric, row.min)}")
     if row.max is not None:
         parts.append(f"<= {display_of(row.metric, row.max)}")
-    where = OperatingPoint(row.speed, row.lateral_acceleration).label()
-    return f"{row.metric} {' and '.join(parts)} {info.display}" + (f" at {where}" if where else "")
+    return f"{row.metric} {' and '.join(parts)} {info.display}" + at_label(
+        OperatingPoint(row.speed, row.lateral_acceleration)
+    )
 
 
 def display_of(metric: str, value: float) -> str:
     info = metric_info(metric)
-    return f"{convert(value, info.unit or 'dimensionless', info.display or 'dimensionless'):.4g}"
+    return f"{display_value(value, info.unit, info.display):.4g}"
 
 
 def conflict_message(

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..model.metrics import metric_info
+from .diagnosis import at_label
 from .result import Result
 from .solve import optimize
 from .study import KNOWN_METRICS, Constraint, Objective, Study
@@ -131,8 +132,7 @@ def pareto_figure(front: ParetoFront):
         ax.scatter(x[~front.success], y[~front.success], color="C3", marker="x", zorder=2, label="not solved")
 
     def label(obj, info):
-        where = obj.point.label()
-        return f"{obj.metric} [{info.display or '-'}]" + (f" at {where}" if where else "") + f" ({obj.sense[:3]}.)"
+        return f"{obj.metric} [{info.display or '-'}]{at_label(obj.point)} ({obj.sense[:3]}.)"
 
     ax.set_xlabel(label(front.first_objective, a))
     ax.set_ylabel(label(front.second_objective, b))

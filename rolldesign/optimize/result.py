@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass, field
 
 from ..model.metrics import metric_info
 from ..params import Design, Vehicle
-from ..report import display_factor, display_value, format_number, format_table
-from .study import OperatingPoint, variable_units
+from ..report import display_factor, display_value, finite_or_none, format_number, format_table, json_safe
+from .study import OperatingPoint, baseline_value, variable_units
 
 #: IPOPT return statuses of a converged solve (any other status leaves the last iterate).
 CONVERGED_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
@@ -46,7 +45,7 @@ class TargetResult:
         return self.achieved - self.requested
 
     def to_dict(self) -> dict:
-        return {**_clean(asdict(self)), "error": _finite(self.error)}
+        return {**json_safe(asdict(self)), "error": finite_or_none(self.error)}
 
 
 @dataclass(frozen=True)
@@ -72,7 +71,7 @@ class ConstraintResult:
     violation: float = 0.0
 
     def to_dict(self) -> dict:
-        return _clean(asdict(self))
+        return json_safe(asdict(self))
 
 
 @dataclass(frozen=True)
@@ -90,15 +89,7 @@ class RequirementSensitivity:
     per_percent: float
 
     def to_dict(self) -> dict:
-        return _clean(asdict(self))
-
-
-def _finite(value):
-    return value if not isinstance(value, float) or math.isfinite(value) else None
-
-
-def _clean(values: dict) -> dict:
-    return {key: _finite(value) for key, value in values.items()}
+        return json_safe(asdict(self))
 
 
 @dataclass(frozen=True)
@@ -137,9 +128,7 @@ class Result:
 
     def variable_value(self, name: str, which: str = "after") -> float:
         vehicle, design = (self.vehicle, self.design) if which == "after" else (self.baseline_vehicle, self.baseline)
-        if name == "roll_damping":
-            return vehicle.roll_damping
-        return getattr(design, name)
+        return baseline_value(name, vehicle, design)
 
     def metric_at(self, metric: str, point: OperatingPoint) -> float:
         """A metric of the returned design at an operating point (SI)."""
@@ -182,12 +171,12 @@ class Result:
                 for name in self.variables
             },
             "roll_damping": self.vehicle.roll_damping,
-            "objective": _finite(self.objective),
+            "objective": finite_or_none(self.objective),
             "metrics": {
                 "speed": self.metrics_point.speed,
                 "lateral_acceleration": self.metrics_point.lateral_acceleration,
-                "before": _clean(self.metrics_before),
-                "after": _clean(self.metrics_after),
+                "before": json_safe(self.metrics_before),
+                "after": json_safe(self.metrics_after),
             },
             "targets": [t.to_dict() for t in self.targets],
             "constraints": [c.to_dict() for c in self.constraints],
@@ -195,7 +184,7 @@ class Result:
             "notes": list(self.notes),
             "requirement_sensitivities": [r.to_dict() for r in self.requirement_sensitivities],
             "target_gradients": [
-                {"target": self.targets[i].metric, "variable": name, "derivative": _finite(value)}
+                {"target": self.targets[i].metric, "variable": name, "derivative": finite_or_none(value)}
                 for i, name, value in self.target_gradients
             ],
             "iterations": self.iterations,
