@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import os
 import re
 import tomllib
@@ -11,7 +10,7 @@ from pathlib import Path
 from typing import Any, TypeVar
 
 from .errors import InputError, suggest
-from .params import Design, Tyre, TyreModel, Vehicle, checked_value
+from .params import Design, Tyre, TyreModel, Vehicle, checked_value, is_required
 
 T = TypeVar("T", Vehicle, Design)
 
@@ -32,15 +31,10 @@ def build(cls: type[T], table: Any, where: str) -> T:
     if not isinstance(table, Mapping):
         raise InputError(f"[{where}] must be a table of key = value pairs, got {table!r}")
     check_keys(table, cls.field_names(), f"[{where}]")
-    required = [f for f in cls.field_names() if f not in table and _is_required(cls, f)]
+    required = [f for f in cls.field_names() if f not in table and is_required(cls, f)]
     if required:
         raise InputError(f"[{where}] is missing {required[0]!r} ({cls.field_info(required[0])['description']})")
     return cls(**table)
-
-
-def _is_required(cls: type, name: str) -> bool:
-    f = next(f for f in dataclasses.fields(cls) if f.name == name)
-    return f.default is dataclasses.MISSING
 
 
 AXLES = ("front", "rear")
@@ -69,7 +63,7 @@ def build_tyres(table: Any) -> TyreModel:
         merged = common | {
             key: checked_value(Tyre, key, value, f"tyre.{axle}.{key}") for key, value in override.items()
         }
-        missing = [name for name in names if name not in merged and _is_required(Tyre, name)]
+        missing = [name for name in names if name not in merged and is_required(Tyre, name)]
         if missing:
             raise InputError(
                 f"[tyre] is missing {missing[0]!r} for the {axle} axle ({Tyre.field_info(missing[0])['description']})"

@@ -49,7 +49,8 @@ def _field_names(cls: type) -> tuple[str, ...]:
 
 
 @cache
-def _required(cls: type, name: str) -> bool:
+def is_required(cls: type, name: str) -> bool:
+    """True when field ``name`` of dataclass ``cls`` has no default."""
     f = next(f for f in dataclasses.fields(cls) if f.name == name)
     return f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
 
@@ -98,9 +99,28 @@ def _checked_array(value: np.ndarray, unit: str, check: _Check, where: str, suff
 
 def _element(where: str, array: np.ndarray, bad: np.ndarray) -> str:
     """``"<where>[i, j] = <value>"`` of the first element where ``bad`` holds."""
-    index = np.unravel_index(int(np.argmax(bad)), array.shape)
-    label = f"{where}[{', '.join(map(str, index))}]" if array.ndim else where
-    return f"{label} = {array[index]:g}"
+    index, at = _first(bad)
+    return f"{where}{at} = {array[index]:g}"
+
+
+def _first(bad: np.ndarray) -> tuple[tuple[int, ...], str]:
+    """The index of the first True of ``bad`` and its label, ``"[i, j]"`` (``""`` for a 0-d mask)."""
+    index = np.unravel_index(int(np.argmax(bad)), bad.shape)
+    return index, (f"[{', '.join(map(str, index))}]" if bad.ndim else "")
+
+
+def whole_number(value: object, name: str, minimum: int, or_none: bool = False) -> None:
+    """Check an integer argument (an int or numpy integer, not a bool) >= ``minimum``.
+
+    Raises
+    ------
+    InputError
+        ``"<name> = <value>: expected a whole number >= <minimum>"`` (`` (or None)`` when allowed).
+    """
+    if or_none and value is None:
+        return
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
+        raise InputError(f"{name} = {value!r}: expected a whole number >= {minimum}{' (or None)' if or_none else ''}")
 
 
 def checked_value(cls: type, name: str, value: object, where: str) -> float | np.ndarray:
@@ -142,7 +162,7 @@ class _Validated:
                 if key not in names:
                     raise InputError(f"{section}: unknown field {key!r}{suggest(key, names)}")
             given = set(names[: len(args)]) | set(kwargs)
-            missing = [n for n in names if n not in given and _required(cls, n)]
+            missing = [n for n in names if n not in given and is_required(cls, n)]
             if missing and len(args) <= len(names):
                 info = cls.field_info(missing[0]) if missing[0] in cls.field_names() else {"description": ""}
                 raise InputError(f"{section}: missing field {missing[0]!r} ({info['description']})")
@@ -173,16 +193,17 @@ class _Validated:
         return batch_shape(*(getattr(self, name) for name in self.field_names()))
 
     def replace(self, **changes: Any):
-        """A copy with some fields changed (validated again; an unknown field is an `InputError`)."""
-        names = [f.name for f in dataclasses.fields(self)]
-        for key in changes:
-            if key not in names:
-                raise InputError(f"{type(self).__name__.lower()}: unknown field {key!r}{suggest(key, names)}")
+        """A copy with some fields changed (validated again; an unknown field is an `InputError`, from
+        `__new__`)."""
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict[str, float]:
         """Numeric field name → SI value."""
         return {f.name: getattr(self, f.name) for f in _quantity_fields(type(self))}
+
+    def values(self) -> list[float]:
+        """The numeric fields' values in `field_names` order (the model's parameter vector)."""
+        return [getattr(self, name) for name in self.field_names()]
 
     @classmethod
     def field_names(cls) -> tuple[str, ...]:
@@ -224,10 +245,6 @@ class Tyre(_Validated):
         (lambda x: (1 < x) & (x < 2), "expected 1 < value < 2"),
         default=1.3,
     )
-
-    def values(self) -> list[float]:
-        """The numeric parameters in `field_names` order."""
-        return [getattr(self, name) for name in self.field_names()]
 
 
 @dataclass(frozen=True)
@@ -283,9 +300,8 @@ class Vehicle(_Validated):
             raise InputError(f"vehicle.tyre = {self.tyre!r}: expected a TyreModel or None")
         over = np.asarray(self.sprung_mass > self.mass)
         if over.any():
-            index = np.unravel_index(int(np.argmax(over)), over.shape)
+            index, at = _first(over)
             sprung, mass = (np.broadcast_to(x, over.shape)[index] for x in (self.sprung_mass, self.mass))
-            at = f"[{', '.join(map(str, index))}]" if over.ndim else ""
             raise InputError(f"vehicle.sprung_mass{at} = {sprung:g}: expected at most vehicle.mass{at} = {mass:g}")
 
     @property
@@ -322,8 +338,7 @@ class Design(_Validated):
     def _check_consistency(self) -> None:
         zero = np.asarray(self.roll_stiffness_total <= 0)
         if zero.any():
-            index = np.unravel_index(int(np.argmax(zero)), zero.shape)
-            at = f"[{', '.join(map(str, index))}]" if zero.ndim else ""
+            index, at = _first(zero)
             total = np.broadcast_to(self.roll_stiffness_total, zero.shape)[index]
             raise InputError(
                 f"design.roll_stiffness_front + roll_stiffness_rear{at} = {total:g}: "

@@ -45,12 +45,12 @@ def symbols() -> Symbols:
 
 def vehicle_values(vehicle: Vehicle) -> list[float]:
     """Numeric values in the order of ``symbols().vehicle_vector``."""
-    return [getattr(vehicle, name) for name in Vehicle.field_names()]
+    return vehicle.values()
 
 
 def design_values(design: Design) -> list[float]:
     """Numeric values in the order of ``symbols().design_vector``."""
-    return [getattr(design, name) for name in Design.field_names()]
+    return design.values()
 
 
 @lru_cache(maxsize=1)

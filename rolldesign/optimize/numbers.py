@@ -15,12 +15,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..errors import InputError, RolldesignError
+from ..errors import RolldesignError
 from ..interrupts import deferred_interrupt
 from ..model.metrics import evaluate, tyre_kind, tyre_values
 from ..model.symbols import design_values, vehicle_values
 from ..output import silenced_output
-from ..params import Design, Vehicle
+from ..params import Design, Vehicle, whole_number
 from .problem import Problem, Structure
 from .study import OperatingPoint, Study, baseline_value
 
@@ -151,8 +151,7 @@ def latin_hypercube(n_points: int, dims: int, seed: int | None) -> np.ndarray:
     InputError
         A seed that is not None or a whole number >= 0.
     """
-    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0):
-        raise InputError(f"seed = {seed!r}: expected a whole number >= 0 (or None)")
+    whole_number(seed, "seed", 0, or_none=True)
     rng = np.random.default_rng(seed)
     cells = np.array([rng.permutation(n_points) for _ in range(dims)]).T
     return (cells + rng.random((n_points, dims))) / n_points

@@ -21,6 +21,7 @@ from contextlib import contextmanager
 import numpy as np
 
 from ..errors import InputError, RolldesignError
+from ..params import whole_number
 from . import diagnosis
 from .numbers import (
     CONSTRAINT_TOLERANCE,
@@ -94,8 +95,7 @@ def optimize(
     """
     if not isinstance(study, Study):
         raise InputError(f"study: expected a Study, got {type(study).__name__}")
-    if isinstance(starts, bool) or not isinstance(starts, (int, np.integer)) or starts < 1:
-        raise InputError(f"starts = {starts!r}: expected a whole number >= 1")
+    whole_number(starts, "starts", 1)
     if method not in METHODS:
         raise InputError(f"method = {method!r}: expected one of {', '.join(map(repr, METHODS))}")
     problem = problem_for(structure_of(study))
@@ -170,8 +170,7 @@ def _in_chunks(executor: Executor, task, common, items: list, workers: int) -> l
 
 
 def _check_parallel(workers: object, executor: object) -> None:
-    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
-        raise InputError(f"workers = {workers!r}: expected a whole number >= 1")
+    whole_number(workers, "workers", 1)
     if executor is not None and not isinstance(executor, Executor):
         raise InputError(f"executor = {executor!r}: expected a concurrent.futures.Executor (process-based) or None")
 
