@@ -202,17 +202,20 @@ def build_parser() -> argparse.ArgumentParser:
     # `--debug` is also accepted after the command; SUPPRESS keeps the global value when it is not given there
     debug = argparse.ArgumentParser(add_help=False)
     debug.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
-    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-
-    ev = commands.add_parser("evaluate", parents=[debug], help="print every metric of a car at a speed")
-    ev.add_argument("file", help="TOML file with [vehicle] and [design]")
-    ev.add_argument("--speed", required=True, type=_quantity, help="forward speed: m/s or a unit string ('100 km/h')")
-    ev.add_argument(
+    # what every command on one car takes: the car file and a speed (and, for steady-state ones, an a_y)
+    car = argparse.ArgumentParser(add_help=False)
+    car.add_argument("file", help="TOML file with [vehicle], [design] and optionally [tyre]")
+    car.add_argument("--speed", required=True, type=_quantity, help="forward speed: m/s or a unit string ('100 km/h')")
+    steady = argparse.ArgumentParser(add_help=False)
+    steady.add_argument(
         "--lateral-acceleration",
         default=0.0,
         type=_quantity,
         help="steady lateral acceleration: m/s^2 or a unit string ('0.5 g'); default 0",
     )
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    ev = commands.add_parser("evaluate", parents=[debug, car, steady], help="print every metric of a car at a speed")
     ev.add_argument("--json", action="store_true", help="one JSON object of SI values instead of the table")
     ev.set_defaults(run=_cmd_evaluate)
 
@@ -237,11 +240,10 @@ def build_parser() -> argparse.ArgumentParser:
     op.set_defaults(run=_cmd_optimize)
 
     se = commands.add_parser(
-        "sensitivity", parents=[debug], help="rank what each metric is most sensitive to (exact derivatives)"
+        "sensitivity",
+        parents=[debug, car, steady],
+        help="rank what each metric is most sensitive to (exact derivatives)",
     )
-    se.add_argument("file", help="TOML file with [vehicle] and [design]")
-    se.add_argument("--speed", required=True, type=_quantity, help="forward speed: m/s or a unit string")
-    se.add_argument("--lateral-acceleration", default=0.0, type=_quantity, help="m/s^2 or a unit string; default 0")
     se.add_argument("--metrics", help=f"comma-separated metrics (default: {','.join(DEFAULT_SENSITIVITY_METRICS)})")
     se.add_argument("--top", type=_whole_number(1), default=12, help="rows per metric (default 12)")
     se.add_argument("--json", action="store_true", help="all derivatives and elasticities as JSON (SI)")
@@ -249,18 +251,14 @@ def build_parser() -> argparse.ArgumentParser:
     se.set_defaults(run=_cmd_sensitivity)
 
     resp = commands.add_parser(
-        "response", parents=[debug], help="3-DOF transient response: modes, step steer, bandwidth, figures"
+        "response", parents=[debug, car], help="3-DOF transient response: modes, step steer, bandwidth, figures"
     )
-    resp.add_argument("file", help="TOML file with [vehicle] and [design]")
-    resp.add_argument("--speed", required=True, type=_quantity, help="forward speed: m/s or a unit string ('100 km/h')")
-    resp.add_argument("--out", default=None, help="directory for step/Bode/root-locus/modes PNGs and response.json")
+    resp.add_argument("--out", help="directory for step/Bode/root-locus/modes PNGs and response.json")
     resp.set_defaults(run=_cmd_response)
 
     hd = commands.add_parser(
-        "handling", parents=[debug], help="steady-state handling diagram (delta - l/R against a_y) up to the limit"
+        "handling", parents=[debug, car], help="steady-state handling diagram (delta - l/R against a_y) up to the limit"
     )
-    hd.add_argument("file", help="TOML file with [vehicle], [design] and optionally [tyre]")
-    hd.add_argument("--speed", required=True, type=_quantity, help="forward speed: m/s or a unit string ('100 km/h')")
     hd.add_argument("--out", required=True, help="directory for handling.png, handling.csv and handling.json")
     hd.add_argument(
         "--max-lateral-acceleration",
