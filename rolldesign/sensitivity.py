@@ -13,9 +13,8 @@ from functools import cache
 import casadi as ca
 import numpy as np
 
-from .errors import InputError
-from .files import suggest
-from .model.metrics import check_roll_stability, compiled_model, model_for, operating_point, tyre_values
+from .interrupts import deferred_interrupt
+from .model.metrics import check_roll_stability, compiled_model, operating_point, tyre_kind, tyre_values, wanted_metrics
 from .model.symbols import design_values, vehicle_values
 from .params import Design, Vehicle, car_field_info
 from .report import display_factor, format_number, format_table
@@ -24,15 +23,20 @@ PARAMETERS = tuple(f"vehicle.{n}" for n in Vehicle.field_names()) + tuple(f"desi
 
 
 @cache
-def _jacobian_function(kind: str) -> ca.Function:
-    model = compiled_model(kind)
-    f = model.function
+def _jacobian_function(kind: str, names: tuple[str, ...]) -> ca.Function:
+    """(vehicle, design, V, a_y, tyre) -> (``names``' metrics, their Jacobian in (vehicle, design)).
+
+    Built from the model pruned to ``names`` (`CompiledModel.subset`), so asking for a cheap metric
+    does not differentiate the transient ones.
+    """
+    f = compiled_model(kind).subset(names)
     v, d = ca.SX.sym("v", f.size1_in(0)), ca.SX.sym("d", f.size1_in(1))
     speed, a_y, tyre = ca.SX.sym("V"), ca.SX.sym("a_y"), ca.SX.sym("tyre", f.size1_in(4))
     metrics = f(v, d, speed, a_y, tyre)
-    return ca.Function(
-        "rolldesign_sensitivity", [v, d, speed, a_y, tyre], [metrics, ca.jacobian(metrics, ca.vertcat(v, d))]
-    )
+    with deferred_interrupt():
+        return ca.Function(
+            "rolldesign_sensitivity", [v, d, speed, a_y, tyre], [metrics, ca.jacobian(metrics, ca.vertcat(v, d))]
+        )
 
 
 @dataclass(frozen=True)
@@ -136,14 +140,10 @@ def sensitivity(
         Names (default: every metric of the car's model).
     """
     speed, a_y = operating_point(speed, lateral_acceleration)
-    model = model_for(vehicle)
-    names = list(model.names) if metrics is None else list(metrics)
-    for name in names:
-        if name not in model.names:
-            raise InputError(f"metrics: unknown metric {name!r}{suggest(name, model.names)}")
+    kind = tyre_kind(vehicle)
+    names = wanted_metrics(kind, metrics)
     v, d = vehicle_values(vehicle), design_values(design)
-    values, jac = _jacobian_function(model.kind)(v, d, speed, a_y, tyre_values(vehicle))
+    values, jac = _jacobian_function(kind, (*names, "effective_roll_stiffness"))(v, d, speed, a_y, tyre_values(vehicle))
     values, jac = np.asarray(values).ravel(), np.asarray(jac)
-    check_roll_stability(values[model.index("effective_roll_stiffness")])
-    rows = [model.index(n) for n in names]
-    return Sensitivity(tuple(names), PARAMETERS, values[rows], np.array(v + d, dtype=float), jac[rows], speed, a_y)
+    check_roll_stability(values[-1])
+    return Sensitivity(names, PARAMETERS, values[:-1], np.array(v + d, dtype=float), jac[:-1], speed, a_y)

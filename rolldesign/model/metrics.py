@@ -225,15 +225,24 @@ def check_roll_stability(effective_roll_stiffness: float) -> None:
         )
 
 
-def _wanted(kind: str, metrics: Sequence[str] | None) -> tuple[str, ...]:
+def wanted_metrics(kind: str, metrics: Sequence[str] | str | None) -> tuple[str, ...]:
+    """The metric names asked for (default: all of the tyre model kind), checked, without repeats.
+
+    Raises
+    ------
+    InputError
+        For a name that is not a metric of ``kind`` (with the nearest names).
+    """
     names = tuple(registry(kind))
     if metrics is None:
         return names
     if isinstance(metrics, str):
         metrics = [metrics]
     for name in metrics:
+        if name in TYRE_METRICS and name not in names:
+            raise InputError(f"metrics: {name!r} needs load-sensitive tyres (a [tyre] table)")
         if name not in names:
-            raise InputError(f"metrics: unknown metric {name!r} for {kind} tyres{suggest(name, names)}")
+            raise InputError(f"metrics: unknown metric {name!r}{suggest(name, names)}")
     return tuple(dict.fromkeys(metrics))
 
 
@@ -359,7 +368,7 @@ def evaluate(
         raise InputError(f"design: expected a rolldesign.Design, got {type(design).__name__}")
     speed, a_y = operating_point(speed, lateral_acceleration)
     kind = tyre_kind(vehicle)
-    wanted = _wanted(kind, metrics)
+    wanted = wanted_metrics(kind, metrics)
     rows = (vehicle_values(vehicle), design_values(design), tyre_values(vehicle))
     values = (speed, a_y, *(x for row in rows for x in row))
     shape = batch_shape(*values)
@@ -524,4 +533,5 @@ __all__ = [
     "registry",
     "tyre_kind",
     "tyre_values",
+    "wanted_metrics",
 ]
