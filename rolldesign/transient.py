@@ -15,15 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InputError, TransientError
-from .model import geometry, handling, three_dof
-from .model.metrics import (
-    MODE_METRICS,
-    RESPONSE_METRICS,
-    check_roll_stability,
-    flag_transient,
-    metric_values,
-    operating_point,
-)
+from .model import geometry, handling
+from .model.metrics import MODE_METRICS, RESPONSE_METRICS, evaluate, operating_point
 from .model.modes import factor_function
 from .model.symbols import design_values, vehicle_values
 from .model.three_dof import StateSpace, state_space
@@ -60,17 +53,28 @@ class Modes:
         return self.max_real_eigenvalue < 0
 
 
+#: What `_checked_values` asks `evaluate` for.
+_READ = (
+    *_REPORTED,
+    "mode_residual",
+    "yaw_mode_participation",
+    "reduced_roll_inertia",
+    "natural_frequency",
+    "damping_ratio",
+)
+
+
 def _checked_values(vehicle: Vehicle, design: Design, speed: object) -> tuple[float, dict[str, float]]:
+    """`evaluate`'s transient metrics and flags at a speed, raising where they are not defined."""
     speed, _ = operating_point(speed)
-    check_roll_stability(geometry.effective_roll_stiffness(vehicle, design))
-    reduced = three_dof.reduced_roll_inertia(vehicle, design)
-    if not reduced > 0:
+    # the 3-DOF model is the linearisation at a_y = 0, where load-sensitive tyres are the linear ones
+    values = evaluate(vehicle.replace(tyre=None), design, speed, metrics=_READ)
+    if not values["roll_inertia_consistent"]:
         raise TransientError(
             f"roll_inertia = {vehicle.roll_inertia:g} kg*m**2 is too small for this roll arm: "
-            f"I_phi - (m_S h_s)^2/m - I_xz^2/I = {reduced:.4g} kg*m**2, expected > 0 (I_phi is about the roll axis)"
+            f"I_phi - (m_S h_s)^2/m - I_xz^2/I = {values['reduced_roll_inertia']:.4g} kg*m**2, expected > 0 "
+            "(I_phi is about the roll axis)"
         )
-    values = metric_values(vehicle, design, speed, 0.0)
-    flag_transient(values)
     if not values["modes_converged"]:
         raise TransientError(
             f"at V = {speed:g} m/s the modal factorisation did not converge (residual "
@@ -92,7 +96,6 @@ def modes(vehicle: Vehicle, design: Design, speed: object) -> Modes:
     eig = np.linalg.eigvals(state_space(vehicle, design, speed).A)
     by, cy, br, cr = np.asarray(factor_function()(vehicle_values(vehicle), design_values(design), speed)).ravel()
     yaw, roll = np.roots([1.0, by, cy]), np.roots([1.0, br, cr])
-    oscillatory = values["natural_frequency_squared"] > 0
     return Modes(
         speed,
         eig,
@@ -104,8 +107,8 @@ def modes(vehicle: Vehicle, design: Design, speed: object) -> Modes:
         values["roll_damping_ratio"],
         values["max_real_eigenvalue"],
         values["yaw_mode_participation"],
-        values["natural_frequency"] if oscillatory else math.nan,
-        values["damping_ratio"] if oscillatory else math.nan,
+        values["natural_frequency"],  # NaN where P'^2 <= 0 (evaluate's oscillatory_yaw_mode)
+        values["damping_ratio"],
     )
 
 
@@ -254,11 +257,15 @@ class RootLocus:
 
 def root_locus(vehicle: Vehicle, design: Design, speeds) -> RootLocus:
     """Yaw and roll eigenvalues of the 3-DOF model and the 2-DOF roots over speeds [m/s]."""
-    speeds = np.asarray(speeds, dtype=float)
+    return locus_of(vehicle, design, [modes(vehicle, design, float(V)) for V in np.asarray(speeds, dtype=float)])
+
+
+def locus_of(vehicle: Vehicle, design: Design, mode_list: list[Modes]) -> RootLocus:
+    """The `RootLocus` of modes already computed (one `Modes` per speed)."""
     yaw, roll, two = [], [], []
-    for V in speeds:
-        m = modes(vehicle, design, float(V))
+    for m in mode_list:
+        V = m.speed
         yaw.append(np.sort_complex(m.yaw_eigenvalues.astype(complex)))
         roll.append(np.sort_complex(m.roll_eigenvalues.astype(complex)))
         two.append(np.sort_complex(np.linalg.eigvals(equivalent_two_dof(vehicle, design, float(V)).A).astype(complex)))
-    return RootLocus(speeds, np.array(yaw), np.array(roll), np.array(two))
+    return RootLocus(np.array([m.speed for m in mode_list]), np.array(yaw), np.array(roll), np.array(two))

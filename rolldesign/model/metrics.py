@@ -198,13 +198,6 @@ def model_for(vehicle: Vehicle) -> CompiledModel:
     return compiled_model(tyre_kind(vehicle))
 
 
-def metric_values(vehicle: Vehicle, design: Design, speed: float, lateral_acceleration: float) -> dict[str, float]:
-    """Raw metric values of one car (no checks, no flags): name -> SI float."""
-    model = model_for(vehicle)
-    args = (vehicle_values(vehicle), design_values(design), speed, lateral_acceleration, tyre_values(vehicle))
-    return dict(zip(model.names, np.asarray(model.function(*args)).ravel().tolist()))
-
-
 _POSITIVE_SPEED = (lambda x: x > 0, "expected a forward speed > 0")
 
 
@@ -343,7 +336,7 @@ def evaluate(
         speed) blanks ``natural_frequency`` and ``damping_ratio``; ``above_critical_speed`` marks a
         ``yaw_rate_gain`` (then negative) that belongs to an unstable equilibrium. The transient metrics are
         qualified by ``roll_inertia_consistent``, ``modes_converged`` and ``directionally_stable``
-        (docs/transient.md, `flag_transient`). With load-sensitive tyres ``wheel_lift_front`` /
+        (docs/transient.md). With load-sensitive tyres ``wheel_lift_front`` /
         ``wheel_lift_rear`` are 1.0 when that axle's inner tyre has lifted (section 4 load <= 0; it
         then makes no force); the yaw-rate gain, natural frequency, damping and stability factors
         stay those of the linearisation at a_y = 0.
@@ -392,11 +385,7 @@ def _flag(raw: dict, kind: str, wanted, speed, residuals: np.ndarray, a_y, batch
     """Compute the flags of `FLAGS` and blank (NaN) in ``raw`` what each 0 invalidates."""
 
     def blank(names, keep) -> None:
-        if np.all(keep):
-            return
-        for name in names:
-            if name in raw:
-                raw[name] = np.where(keep, raw[name], math.nan)
+        _blank(raw, names, keep)
 
     flags: dict[str, Any] = {}
     stable = raw["effective_roll_stiffness"] > 0
@@ -412,7 +401,7 @@ def _flag(raw: dict, kind: str, wanted, speed, residuals: np.ndarray, a_y, batch
     flags["oscillatory_yaw_mode"] = oscillatory
     blank(["natural_frequency", "damping_ratio"], oscillatory)
     if TRANSIENT_METRICS & set(wanted):
-        flags |= flag_transient(raw)
+        flags |= _transient_flags(raw)
     if kind == "load_sensitive":
         slip, limit, curvature = residuals[:2], residuals[2:6], residuals[6:]
         limit_ok = np.all(np.abs(limit) < CONVERGENCE_TOLERANCE, axis=0) & np.all(curvature < 0, axis=0)
@@ -469,9 +458,18 @@ def _raise_for_steady_state(a_y: float, raw: dict, flags: dict) -> None:
         )
 
 
-def flag_transient(result: dict[str, Any]) -> dict[str, Any]:
-    """``roll_inertia_consistent``, ``modes_converged`` and ``directionally_stable``; blanks in ``result``
-    what they invalidate, and (for floats) adds them to ``result`` as 1.0/0.0.
+def _blank(raw: dict[str, Any], names, keep) -> None:
+    """Set the metrics ``names`` in ``raw`` to NaN where ``keep`` is False (floats or arrays)."""
+    if np.all(keep):
+        return
+    for name in names:
+        if name in raw:
+            raw[name] = np.where(keep, raw[name], math.nan)
+
+
+def _transient_flags(raw: dict[str, Any]) -> dict[str, Any]:
+    """``roll_inertia_consistent``, ``modes_converged``, ``directionally_stable`` and the search-range and
+    mode-existence flags; blanks in ``raw`` what they invalidate.
 
     When the mass matrix is not positive definite (``reduced_roll_inertia`` <= 0) or the modal
     factorisation did not converge (``mode_residual`` above `modes.RESIDUAL_TOLERANCE`), every mode,
@@ -479,18 +477,13 @@ def flag_transient(result: dict[str, Any]) -> dict[str, Any]:
     (``max_real_eigenvalue >= 0``) the step and frequency metrics are NaN. ``yaw_rate_response_in_range``
     and ``yaw_rate_bandwidth_in_range`` say whether those two were found within their search ranges
     (NaN otherwise, docs/transient.md); ``yaw_mode_defined`` / ``roll_mode_defined`` whether a mode's
-    quadratic has c > 0, so that its natural frequency and damping ratio exist. Works on floats and arrays.
+    quadratic has c > 0, so that its natural frequency and damping ratio exist.
     """
-    consistent = np.asarray(result["reduced_roll_inertia"]) > 0
-    converged = consistent & (np.asarray(result["mode_residual"]) < modes.RESIDUAL_TOLERANCE)
-    stable = converged & (np.asarray(result["max_real_eigenvalue"]) < 0)
-    scalar = consistent.ndim == 0
-    for names, keep in (((*MODE_METRICS, *RESPONSE_METRICS), converged), (RESPONSE_METRICS, stable)):
-        if keep.all():
-            continue
-        for name in names:
-            if name in result:
-                result[name] = math.nan if scalar else np.where(keep, result[name], math.nan)
+    consistent = raw["reduced_roll_inertia"] > 0
+    converged = consistent & (raw["mode_residual"] < modes.RESIDUAL_TOLERANCE)
+    stable = converged & (raw["max_real_eigenvalue"] < 0)
+    _blank(raw, (*MODE_METRICS, *RESPONSE_METRICS), converged)
+    _blank(raw, RESPONSE_METRICS, stable)
     flags = {"roll_inertia_consistent": consistent, "modes_converged": converged, "directionally_stable": stable}
     # searched on bounded grids (step.MAX_TIME, frequency.GRID): e.g. just below an oversteering car's
     # critical speed the yaw rate rises too slowly and the bandwidth falls below 0.01 Hz
@@ -500,12 +493,8 @@ def flag_transient(result: dict[str, Any]) -> dict[str, Any]:
         ("yaw_rate_response_time", "yaw_rate_response_in_range"),
         ("yaw_rate_bandwidth", "yaw_rate_bandwidth_in_range"),
     ):
-        if name in result:
-            flags[flag] = (converged if flag.endswith("defined") else stable) & ~np.isnan(
-                np.asarray(result[name], dtype=float)
-            )
-    if scalar:
-        result.update({name: float(flag) for name, flag in flags.items()})
+        if name in raw:
+            flags[flag] = (converged if flag.endswith("defined") else stable) & ~np.isnan(raw[name])
     return flags
 
 
@@ -525,9 +514,7 @@ __all__ = [
     "compiled_model",
     "evaluate",
     "expressions",
-    "flag_transient",
     "metric_info",
-    "metric_values",
     "model_for",
     "operating_point",
     "registry",

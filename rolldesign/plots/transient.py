@@ -77,22 +77,26 @@ def _speeds(max_speed_kmh: float) -> np.ndarray:
     return np.linspace(5.0, max_speed_kmh, 80) / 3.6
 
 
-def _converged(vehicle, design, speeds):
-    """Speeds at which the modes are defined (unconverged speeds are left out, and listed)."""
-    keep, skipped = [], []
-    for V in speeds:
+def modes_over_speed(vehicle: Vehicle, design: Design, max_speed_kmh: float = 200.0) -> tuple[list, list]:
+    """The `transient.Modes` at 80 speeds from 5 km/h to ``max_speed_kmh``, and the speeds [m/s] at
+    which the modes are not defined (left out)."""
+    found, skipped = [], []
+    for V in _speeds(max_speed_kmh):
         try:
-            transient.modes(vehicle, design, float(V))
-            keep.append(V)
+            found.append(transient.modes(vehicle, design, float(V)))
         except TransientError:
             skipped.append(V)
-    return np.array(keep), skipped
+    return found, skipped
 
 
-def root_locus_figure(vehicle: Vehicle, design: Design, max_speed_kmh: float = 200.0):
-    """Eigenvalues over speed 5 km/h to ``max_speed_kmh``: 3-DOF yaw and roll modes and the 2-DOF roots."""
-    speeds, skipped = _converged(vehicle, design, _speeds(max_speed_kmh))
-    locus = transient.root_locus(vehicle, design, speeds)
+def root_locus_figure(vehicle: Vehicle, design: Design, max_speed_kmh: float = 200.0, over_speed=None):
+    """Eigenvalues over speed 5 km/h to ``max_speed_kmh``: 3-DOF yaw and roll modes and the 2-DOF roots.
+
+    ``over_speed``: the `modes_over_speed` result, if already computed.
+    """
+    m, skipped = over_speed or modes_over_speed(vehicle, design, max_speed_kmh)
+    locus = transient.locus_of(vehicle, design, m)
+    speeds = locus.speeds
     fig, ax = plt.subplots(figsize=(7, 6))
     kmh = speeds * 3.6
     for data, label, marker in ((locus.yaw, "3-DOF yaw", "o"), (locus.roll, "3-DOF roll", "s")):
@@ -128,11 +132,13 @@ def root_locus_figure(vehicle: Vehicle, design: Design, max_speed_kmh: float = 2
     return fig
 
 
-def modes_over_speed_figure(vehicle: Vehicle, design: Design, max_speed_kmh: float = 200.0):
-    """Natural frequency [Hz] and damping ratio over speed: 3-DOF yaw and roll vs the 2-DOF omega_n', zeta'."""
-    speeds, _ = _converged(vehicle, design, _speeds(max_speed_kmh))
-    m = [transient.modes(vehicle, design, float(V)) for V in speeds]
-    kmh = speeds * 3.6
+def modes_over_speed_figure(vehicle: Vehicle, design: Design, max_speed_kmh: float = 200.0, over_speed=None):
+    """Natural frequency [Hz] and damping ratio over speed: 3-DOF yaw and roll vs the 2-DOF omega_n', zeta'.
+
+    ``over_speed``: the `modes_over_speed` result, if already computed.
+    """
+    m, _ = over_speed or modes_over_speed(vehicle, design, max_speed_kmh)
+    kmh = np.array([x.speed for x in m]) * 3.6
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
     rows = (
         ("3-DOF yaw", [x.yaw_natural_frequency for x in m], [x.yaw_damping_ratio for x in m], "-"),
@@ -155,10 +161,11 @@ def modes_over_speed_figure(vehicle: Vehicle, design: Design, max_speed_kmh: flo
 
 def save_response_figures(vehicle: Vehicle, design: Design, speed: float, out: Path) -> list[Path]:
     """Write step.png, bode.png, root_locus.png, modes_over_speed.png into ``out``; return the paths."""
+    over_speed = modes_over_speed(vehicle, design)  # computed once for both figures
     figures = {
         "step.png": step_figure(vehicle, design, speed),
         "bode.png": bode_figure(vehicle, design, speed),
-        "root_locus.png": root_locus_figure(vehicle, design),
-        "modes_over_speed.png": modes_over_speed_figure(vehicle, design),
+        "root_locus.png": root_locus_figure(vehicle, design, over_speed=over_speed),
+        "modes_over_speed.png": modes_over_speed_figure(vehicle, design, over_speed=over_speed),
     }
     return [save_figure(fig, out / name, dpi=110) for name, fig in figures.items()]
