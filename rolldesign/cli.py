@@ -321,5 +321,20 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 1
 
 
+def run() -> None:
+    """The ``rolldesign`` program: `main`, exiting with its status.
+
+    After Ctrl-C the exit is immediate (``os._exit``, streams flushed): CPython re-raises SIGINT at
+    exit (status -2 instead of 130) when the interrupt landed in code a C extension ran through
+    ``PyRun`` while loading, even though `main` handled it; outputs are atomic, so nothing is lost.
+    """
+    status = main()
+    if status == 130:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(130)
+    sys.exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    run()

@@ -112,6 +112,8 @@ def read_toml(path: str | Path) -> dict[str, Any]:
         raise InputError(f"{path}: is a directory, expected a TOML file") from None
     except OSError as exc:
         raise InputError(f"{path}: cannot read the file ({exc.strerror or exc})") from None
+    except ValueError:  # e.g. a NUL character: no file can have that name
+        raise InputError(f"{str(path)!r}: not a usable file name") from None
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:

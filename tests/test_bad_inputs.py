@@ -141,6 +141,7 @@ CAR_CASES = [
     ("tyre missing", CAR + "\n[tyre]\npeak_friction = 1\n", r"\[tyre\] is missing 'stiffness_peak_load'"),
     ("car not str", "car = 3\n", r"car = 3: expected the path of a car file"),
     ("car missing", 'car = "nowhere.toml"\n', r"nowhere\.toml: no such file"),
+    ("car NUL in name", 'car = "\\u0000"\n', r"not a usable file name"),  # found by test_fuzz
 ]
 
 
