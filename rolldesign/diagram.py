@@ -37,6 +37,9 @@ COLUMNS = (
     "inner_wheel_load_rear",
 )
 
+#: What the diagram reads besides its columns (load-sensitive tyres only).
+_LIMIT = ("lateral_acceleration_limit", "limit_balance")
+
 #: Default number of points of a diagram, and the fraction of the limit its last point reaches.
 DEFAULT_POINTS = 61
 LIMIT_FRACTION = 0.995
@@ -178,7 +181,7 @@ def default_lateral_accelerations(
     if tyre_kind(vehicle) == "linear":
         top = LINEAR_RANGE
     else:
-        top = LIMIT_FRACTION * evaluate(vehicle, design, speed)["lateral_acceleration_limit"]
+        top = LIMIT_FRACTION * evaluate(vehicle, design, speed, metrics=_LIMIT)["lateral_acceleration_limit"]
     return top * np.sin(np.linspace(0.0, np.pi / 2, points))
 
 
@@ -226,14 +229,15 @@ def handling_diagram(
         )
         if accelerations.size == 0:
             raise InputError("lateral_accelerations: expected at least one value")
-    results = [evaluate(vehicle, design, speed, a) for a in accelerations]
+    kind = tyre_kind(vehicle)
+    read = tuple(name for name in COLUMNS if name != "understeer_angle") + (_LIMIT if kind != "linear" else ())
+    results = [evaluate(vehicle, design, speed, a, metrics=read) for a in accelerations]
     values = {name: np.array([result[name] for result in results]) for name in COLUMNS if name != "understeer_angle"}
     l_over_r = vehicle.wheelbase * accelerations / speed**2
     values["understeer_angle"] = values["steer_angle"] - l_over_r
     values = {name: values[name] for name in COLUMNS}
     first = results[0]
-    kind = tyre_kind(vehicle)
-    linear_gradient = evaluate(vehicle, design, speed)["understeer_gradient"]
+    linear_gradient = evaluate(vehicle, design, speed, metrics=["understeer_gradient"])["understeer_gradient"]
     limit = first.get("lateral_acceleration_limit")
     balance = first.get("limit_balance")
     return HandlingDiagram(
