@@ -11,7 +11,11 @@ from hypothesis import strategies as st
 import rolldesign as rd
 
 ROOT = Path(__file__).resolve().parents[1]
-SEDAN = ROOT / "rolldesign" / "examples" / "sedan.toml"
+EXAMPLES = ROOT / "rolldesign" / "examples"
+SEDAN = EXAMPLES / "sedan.toml"
+SEDAN_TYRES = EXAMPLES / "sedan_tyres.toml"
+DEFAULT_STUDY = EXAMPLES / "default_study.toml"
+STUDIES = ROOT / "studies"
 
 
 def textbook_car(**changes) -> tuple[rd.Vehicle, rd.Design]:
@@ -38,6 +42,11 @@ def textbook_car(**changes) -> tuple[rd.Vehicle, rd.Design]:
     for key, value in changes.items():
         (vehicle if key in rd.Vehicle.field_names() else design)[key] = value
     return rd.Vehicle(**vehicle), rd.Design(**design)
+
+
+def oversteering_textbook_car() -> tuple[rd.Vehicle, rd.Design]:
+    """The textbook car with a soft rear axle and no camber thrust: oversteering, critical speed ~30 m/s."""
+    return textbook_car(cornering_stiffness_rear=30e3, camber_stiffness_front=0.0, camber_stiffness_rear=0.0)
 
 
 @pytest.fixture

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import ROOT, random_cars
+from conftest import SEDAN_TYRES, random_cars
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -59,7 +59,7 @@ def test_arrays_broadcast_and_equal_the_single_car_numbers(sedan):
 
 
 def test_load_sensitive_arrays_flag_what_a_single_car_raises():
-    vehicle, design = rd.load(ROOT / "rolldesign" / "examples" / "sedan_tyres.toml")
+    vehicle, design = rd.load(SEDAN_TYRES)
     single = rd.evaluate(vehicle, design, 25.0)
     limit = single["lateral_acceleration_limit"]
     a_y = np.array([0.0, 0.5 * limit, 0.9 * limit, 1.05 * limit])
@@ -84,7 +84,7 @@ def test_vehicle_and_tyre_fields_may_be_arrays_too(sedan):
     for k, mass in enumerate(masses):
         one = rd.evaluate(vehicle.replace(mass=mass, sprung_mass=0.9 * mass), design, 27.0)
         assert many["understeer_gradient"][k] == pytest.approx(one["understeer_gradient"], rel=1e-14)
-    tyred, tyre_design = rd.load(ROOT / "rolldesign" / "examples" / "sedan_tyres.toml")
+    tyred, tyre_design = rd.load(SEDAN_TYRES)
     mu = np.array([0.9, 1.0, 1.1])
     front = tyred.tyre.front.replace(peak_friction=mu)
     many = rd.evaluate(tyred.replace(tyre=rd.TyreModel(front, tyred.tyre.rear)), tyre_design, 25.0, "0.4 g")

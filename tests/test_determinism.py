@@ -8,12 +8,12 @@ import os
 import subprocess
 import sys
 
-from conftest import ROOT
+from conftest import SEDAN_TYRES, STUDIES
 
 from rolldesign.optimize import load_study, optimize
 
-TYRE_CAR = (ROOT / "rolldesign" / "examples" / "sedan_tyres.toml").as_posix()
-STUDY = (ROOT / "studies" / "understeer_and_damping.toml").as_posix()
+TYRE_CAR = SEDAN_TYRES.as_posix()
+STUDY = (STUDIES / "understeer_and_damping.toml").as_posix()
 
 
 def _cli(*argv: str, hash_seed: str) -> bytes:

@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import ROOT, textbook_car
+from conftest import SEDAN_TYRES, oversteering_textbook_car, textbook_car
 
 import rolldesign as rd
 from rolldesign.cli import main
@@ -34,12 +34,8 @@ def test_neutral_steer_has_neither_characteristic_nor_critical_speed():
     assert (many["understeering"] == 0).all() and (many["oversteering"] == 0).all()
 
 
-def _oversteerer():
-    return textbook_car(cornering_stiffness_rear=30e3, camber_stiffness_front=0.0, camber_stiffness_rear=0.0)
-
-
 def test_below_at_and_above_the_critical_speed():
-    vehicle, design = _oversteerer()
+    vehicle, design = oversteering_textbook_car()
     critical = rd.evaluate(vehicle, design, 10.0)["critical_speed"]
     assert 20 < critical < 40
     below = rd.evaluate(vehicle, design, 0.9 * critical)
@@ -61,7 +57,7 @@ def test_below_at_and_above_the_critical_speed():
 
 
 def test_cli_explains_the_undefined_values_above_the_critical_speed(tmp_path, capsys):
-    vehicle, design = _oversteerer()
+    vehicle, design = oversteering_textbook_car()
     car = tmp_path / "car.toml"
     fields = lambda x: "\n".join(f"{k} = {v!r}" for k, v in x.to_dict().items())  # noqa: E731
     car.write_text(f"[vehicle]\n{fields(vehicle)}\n[design]\n{fields(design)}\n")
@@ -76,7 +72,7 @@ def test_cli_explains_the_undefined_values_above_the_critical_speed(tmp_path, ca
 
 
 def test_beyond_the_limit_is_an_error_for_one_car_and_a_flag_for_many(capsys):
-    path = ROOT / "rolldesign" / "examples" / "sedan_tyres.toml"
+    path = SEDAN_TYRES
     vehicle, design = rd.load(path)
     limit = rd.evaluate(vehicle, design, 25.0)["lateral_acceleration_limit"]
     with pytest.raises(rd.LimitExceededError, match="beyond the steady-state limit of .* g"):

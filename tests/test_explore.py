@@ -7,7 +7,7 @@ import math
 import casadi as ca
 import numpy as np
 import pytest
-from conftest import ROOT
+from conftest import DEFAULT_STUDY
 
 import rolldesign as rd
 from rolldesign.optimize import Objective, load_study
@@ -16,7 +16,7 @@ from rolldesign.sensitivity import sensitivity
 from rolldesign.sweep import sweep
 from rolldesign.vectorize import NumpyFunction
 
-DEFAULT = ROOT / "rolldesign" / "examples" / "default_study.toml"
+DEFAULT = DEFAULT_STUDY
 
 
 def test_sensitivity_matches_the_analytic_derivative_of_the_roll_gradient(sedan):

@@ -11,11 +11,11 @@ import sys
 import time
 
 import pytest
-from conftest import ROOT
+from conftest import ROOT, STUDIES
 
 from rolldesign import output
 
-LONG_STUDY = (ROOT / "studies" / "transient_roll_damping.toml").as_posix()
+LONG_STUDY = (STUDIES / "transient_roll_damping.toml").as_posix()
 
 
 def _wait_for(condition, timeout: float) -> bool:

@@ -5,15 +5,14 @@ from __future__ import annotations
 import math
 
 import pytest
-from conftest import ROOT
+from conftest import DEFAULT_STUDY, SEDAN_TYRES, STUDIES
 
 import rolldesign as rd
 from rolldesign.optimize import Constraint, Objective, Study, Target, Variable, load_study, optimize
 from rolldesign.optimize.problem import Problem
 from rolldesign.units import convert
 
-STUDIES = ROOT / "studies"
-DEFAULT = ROOT / "rolldesign" / "examples" / "default_study.toml"
+DEFAULT = DEFAULT_STUDY
 
 
 def _holds(constraint: Constraint, value: float, tol: float = 1e-6) -> bool:
@@ -259,7 +258,7 @@ def test_multistart_in_worker_processes_gives_the_serial_answer():
 
 
 def test_a_study_beyond_the_reachable_limit_is_reported_not_raised():
-    vehicle, design = rd.load(ROOT / "rolldesign" / "examples" / "sedan_tyres.toml")
+    vehicle, design = rd.load(SEDAN_TYRES)
     study = Study(
         vehicle,
         design,

@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import multiprocessing
 from concurrent.futures import Executor, Future, ProcessPoolExecutor
-from pathlib import Path
 
 import pytest
+from conftest import DEFAULT_STUDY
 
 import rolldesign as rd
 from rolldesign.optimize import Target, load_study, optimize, optimize_many
 
-DEFAULT = Path(__file__).resolve().parents[1] / "rolldesign" / "examples" / "default_study.toml"
+DEFAULT = DEFAULT_STUDY
 
 
 class RecordingExecutor(Executor):

@@ -5,15 +5,15 @@ from __future__ import annotations
 import json
 
 import pytest
-from conftest import ROOT
+from conftest import DEFAULT_STUDY, STUDIES, oversteering_textbook_car
 
 import rolldesign as rd
 from rolldesign.cli import main
 from rolldesign.optimize import load_study, optimize
 from rolldesign.optimize import problem as problem_module
 
-DEFAULT = ROOT / "rolldesign" / "examples" / "default_study.toml"
-INFEASIBLE = ROOT / "studies" / "infeasible_roll_versus_understeer.toml"
+DEFAULT = DEFAULT_STUDY
+INFEASIBLE = STUDIES / "infeasible_roll_versus_understeer.toml"
 
 
 @pytest.fixture
@@ -71,12 +71,10 @@ def test_a_solved_study_is_optimal(capsys):
 
 
 def test_nan_at_the_starting_point_is_reported_as_such(capfd):
-    from conftest import textbook_car
-
     from rolldesign.optimize import Study, Target, Variable
 
     # an oversteering car read above its critical speed: natural_frequency is undefined at the start
-    vehicle, design = textbook_car(cornering_stiffness_rear=30e3, camber_stiffness_front=0.0, camber_stiffness_rear=0.0)
+    vehicle, design = oversteering_textbook_car()
     critical = rd.evaluate(vehicle, design, 10.0)["critical_speed"]
     study = Study(
         vehicle,

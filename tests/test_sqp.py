@@ -7,12 +7,11 @@ import subprocess
 import sys
 
 import pytest
-from conftest import ROOT
+from conftest import DEFAULT_STUDY, STUDIES
 
 from rolldesign.optimize import load_study, optimize
 
-DEFAULT = ROOT / "rolldesign" / "examples" / "default_study.toml"
-STUDIES = ROOT / "studies"
+DEFAULT = DEFAULT_STUDY
 
 
 @pytest.mark.parametrize(

@@ -8,10 +8,8 @@ import sys
 
 import nbformat
 import pytest
-from conftest import ROOT
+from conftest import STUDIES
 from nbclient import NotebookClient
-
-STUDIES = ROOT / "studies"
 
 
 def _run(script: str, *args: str) -> str:

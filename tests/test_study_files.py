@@ -7,13 +7,13 @@ import subprocess
 import sys
 
 import pytest
-from conftest import ROOT
+from conftest import SEDAN, STUDIES
 
 import rolldesign as rd
 from rolldesign.cli import main
 from rolldesign.optimize import load_study
 
-CAR = (ROOT / "rolldesign" / "examples" / "sedan.toml").as_posix()
+CAR = SEDAN.as_posix()
 
 
 def _study(tmp_path, body: str):
@@ -90,9 +90,7 @@ def test_default_study_runs_without_arguments(capsys):
 
 def test_json_output_and_out_folder(tmp_path, capsys):
     out_dir = tmp_path / "run"
-    assert (
-        main(["optimize", str(ROOT / "studies" / "minimum_change_roll_cap.toml"), "--json", "--out", str(out_dir)]) == 0
-    )
+    assert main(["optimize", str(STUDIES / "minimum_change_roll_cap.toml"), "--json", "--out", str(out_dir)]) == 0
     printed = json.loads(capsys.readouterr().out)
     saved = json.loads((out_dir / "result.json").read_text())
     assert printed == saved
@@ -103,7 +101,7 @@ def test_json_output_and_out_folder(tmp_path, capsys):
 
 
 def test_infeasible_study_exits_1_and_still_reports(capsys):
-    code = main(["optimize", str(ROOT / "studies" / "infeasible_roll_versus_understeer.toml")])
+    code = main(["optimize", str(STUDIES / "infeasible_roll_versus_understeer.toml")])
     assert code == 1
     out = capsys.readouterr().out
     assert "NOT SOLVED" in out and "misses by" in out

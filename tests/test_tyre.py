@@ -7,7 +7,7 @@ import math
 import casadi as ca
 import numpy as np
 import pytest
-from conftest import ROOT, SEDAN, random_cars, textbook_car
+from conftest import SEDAN, SEDAN_TYRES, random_cars, textbook_car
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import minimize_scalar
@@ -19,7 +19,6 @@ from rolldesign.model.symbols import design_values, symbols, vehicle_values
 from rolldesign.report import metrics_report
 
 G = 9.80665
-SEDAN_TYRES = ROOT / "rolldesign" / "examples" / "sedan_tyres.toml"
 PER_A_Y = ("steer_angle", "front_slip_angle", "rear_slip_angle", "side_slip_angle", "roll_angle")
 
 

@@ -10,12 +10,11 @@ import sys
 
 import numpy as np
 import pytest
-from conftest import ROOT, SEDAN
+from conftest import SEDAN, SEDAN_TYRES
 
 import rolldesign as rd
 from rolldesign.cli import main
 
-SEDAN_TYRES = ROOT / "rolldesign" / "examples" / "sedan_tyres.toml"
 G = 9.80665
 
 
