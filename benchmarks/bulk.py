@@ -9,13 +9,10 @@ with numpy in/out. The hand-written version is also the check: both must agree t
 
 from __future__ import annotations
 
-import argparse
-import json
-import statistics
-import time
 from importlib.resources import files
 
 import numpy as np
+from _common import main, median_time
 
 import rolldesign as rd
 from rolldesign import vectorize
@@ -82,15 +79,6 @@ def hand_written(v: rd.Vehicle, d: dict[str, np.ndarray], speed: float, a_y: flo
     return out
 
 
-def _median_time(fn, repeats: int) -> tuple[float, object]:
-    times, value = [], None
-    for _ in range(repeats):
-        tic = time.perf_counter()
-        value = fn()
-        times.append(time.perf_counter() - tic)
-    return statistics.median(times), value
-
-
 def run(designs: int = 1_000_000, repeats: int = 5) -> dict:
     vehicle, design = rd.load(files("rolldesign") / "examples" / "sedan.toml")
     rng = np.random.default_rng(7)
@@ -107,13 +95,13 @@ def run(designs: int = 1_000_000, repeats: int = 5) -> dict:
         return rd.evaluate(vehicle, many, SPEED, LATERAL_ACCELERATION, metrics=names)
 
     ours()  # build the replay once (not timed)
-    t_ours, result = _median_time(ours, repeats)
+    t_ours, result = median_time(ours, repeats)
     threads, vectorize.THREADS = vectorize.THREADS, 1
     try:
-        t_one, _ = _median_time(ours, repeats)
+        t_one, _ = median_time(ours, repeats)
     finally:
         vectorize.THREADS = threads
-    t_hand, reference = _median_time(lambda: hand_written(vehicle, fields, SPEED, LATERAL_ACCELERATION), repeats)
+    t_hand, reference = median_time(lambda: hand_written(vehicle, fields, SPEED, LATERAL_ACCELERATION), repeats)
     stable = result["roll_stable"] > 0
     for name in names:
         want = np.broadcast_to(reference[name], stable.shape)[stable]
@@ -124,7 +112,7 @@ def run(designs: int = 1_000_000, repeats: int = 5) -> dict:
     mapped = model.subset(tuple(names)).map(sample)
     block = np.array([fields[n][:sample] for n in rd.Design.field_names()])
     v = np.array(vehicle_values(vehicle))
-    t_map, _ = _median_time(lambda: np.asarray(mapped(v, block, SPEED, LATERAL_ACCELERATION, np.zeros((0, sample)))), 3)
+    t_map, _ = median_time(lambda: np.asarray(mapped(v, block, SPEED, LATERAL_ACCELERATION, np.zeros((0, sample)))), 3)
     t_map *= designs / sample
     return {
         "designs": designs,
@@ -159,15 +147,5 @@ def report(r: dict) -> str:
     )
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--designs", type=int, default=1_000_000)
-    parser.add_argument("--repeats", type=int, default=5)
-    args = parser.parse_args()
-    r = run(args.designs, args.repeats)
-    print(report(r))
-    print(json.dumps(r, indent=2))
-
-
 if __name__ == "__main__":
-    main()
+    main(__doc__, run, report, designs=1_000_000, repeats=5)

@@ -8,8 +8,6 @@ call: pays process start-up, CasADi import and the solver build every time).
 
 from __future__ import annotations
 
-import argparse
-import json
 import multiprocessing
 import os
 import statistics
@@ -18,21 +16,14 @@ from concurrent.futures import ProcessPoolExecutor
 from importlib.resources import files
 from pathlib import Path
 
+from _common import main
+
 from rolldesign.optimize import load_study, optimize
 
 STUDIES = {
     "default": files("rolldesign") / "examples" / "default_study.toml",
     "transient": Path(__file__).resolve().parents[1] / "studies" / "transient_roll_damping.toml",
 }
-
-
-def _timed(fn, repeats: int):
-    times, value = [], None
-    for _ in range(repeats):
-        tic = time.perf_counter()
-        value = fn()
-        times.append(time.perf_counter() - tic)
-    return statistics.median(times), value
 
 
 def run(starts: int = 64, workers: int = 2, repeats: int = 3) -> dict:
@@ -47,10 +38,12 @@ def run(starts: int = 64, workers: int = 2, repeats: int = 3) -> dict:
             # serial and pooled runs interleaved, so that a slower stretch of the machine hits both alike
             serial_times, pool_times = [], []
             for _ in range(n):
-                t, serial = _timed(lambda s=study: optimize(s, starts=starts, seed=1), 1)
-                serial_times.append(t)
-                t, pooled = _timed(lambda s=study: optimize(s, starts=starts, seed=1, executor=pool), 1)
-                pool_times.append(t)
+                tic = time.perf_counter()
+                serial = optimize(study, starts=starts, seed=1)
+                serial_times.append(time.perf_counter() - tic)
+                tic = time.perf_counter()
+                pooled = optimize(study, starts=starts, seed=1, executor=pool)
+                pool_times.append(time.perf_counter() - tic)
             t_serial, t_pool = statistics.median(serial_times), statistics.median(pool_times)
             tic = time.perf_counter()
             cold = optimize(study, starts=starts, seed=1, workers=workers)
@@ -82,15 +75,5 @@ def report(r: dict) -> str:
     return "\n".join(lines)
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--starts", type=int, default=64)
-    parser.add_argument("--workers", type=int, default=2)
-    args = parser.parse_args()
-    r = run(args.starts, args.workers)
-    print(report(r))
-    print(json.dumps(r, indent=2))
-
-
 if __name__ == "__main__":
-    main()
+    main(__doc__, run, report, starts=64, workers=2)

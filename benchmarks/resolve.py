@@ -7,14 +7,13 @@ Goals (issue 7): median re-solve <= 5 ms and >= 10x faster than SLSQP-FD.
 
 from __future__ import annotations
 
-import argparse
-import json
 import statistics
 import time
 from importlib.resources import files
 
 import casadi as ca
 import numpy as np
+from _common import main
 from scipy.optimize import minimize
 
 from rolldesign.optimize import Target, load_study, optimize
@@ -56,33 +55,35 @@ def run(solves: int = 100) -> dict:
     build = time.perf_counter() - tic
     optimize(studies[0])  # the cached build every later solve reuses (not timed)
 
-    solver_times, full_times, iterations = [], [], []
+    solver_times, full_times, iterations, objectives = [], [], [], []
     for s in studies:
         tic = time.perf_counter()
         result = optimize(s)
         full_times.append(time.perf_counter() - tic)
         solver_times.append(result.solve_time)
         iterations.append(result.iterations)
+        objectives.append(result.objective)  # the IPOPT answers the other methods are compared with
         assert result.success, result.message
 
     sqp_times, sqp_agreement, sqp_solvers = [], [], set()
     optimize(studies[0], method="sqp")  # build the SQP solver once (not timed)
-    for s in studies:
+    for s, ipopt in zip(studies, objectives):
         result = optimize(s, method="sqp")
         sqp_times.append(result.solve_time)
         sqp_solvers.add(result.solver)
         assert result.success, result.message
-        sqp_agreement.append(abs(result.objective - optimize(s).objective) / max(1e-12, abs(result.objective)))
+        sqp_agreement.append(abs(result.objective - ipopt) / max(1e-12, abs(result.objective)))
 
     problem = problem_for(structure_of(study))
     g_fn = ca.Function("g", [problem.z, problem.params.vector], [problem.g])
     slsqp, agreement = [], []
-    for s in studies[:: max(1, solves // 20)]:
+    step = max(1, solves // 20)
+    for s, ipopt in zip(studies[::step], objectives[::step]):
         numbers = numbers_of(s, problem)
         tic = time.perf_counter()
         out = _slsqp(problem, g_fn, numbers)
         slsqp.append(time.perf_counter() - tic)
-        agreement.append(abs(out.fun - optimize(s).objective) / max(1e-12, abs(out.fun)))
+        agreement.append(abs(out.fun - ipopt) / max(1e-12, abs(out.fun)))
     median_solver, median_full, median_slsqp = (statistics.median(x) for x in (solver_times, full_times, slsqp))
     return {
         "variables": len(study.variables),
@@ -122,14 +123,5 @@ def report(r: dict) -> str:
     )
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--solves", type=int, default=100)
-    args = parser.parse_args()
-    r = run(args.solves)
-    print(report(r))
-    print(json.dumps(r, indent=2))
-
-
 if __name__ == "__main__":
-    main()
+    main(__doc__, run, report, solves=100)
