@@ -20,9 +20,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from _abe import neutral_steer_study  # noqa: E402
 
 import rolldesign as rd  # noqa: E402
-from rolldesign.optimize import Study, Target, Variable, optimize  # noqa: E402
+from rolldesign.optimize import optimize  # noqa: E402
 from rolldesign.output import output_folder, save_figure  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
@@ -53,13 +54,7 @@ def car(front: float) -> tuple[rd.Vehicle, rd.Design]:
 
 def neutral_rear_roll_steer(vehicle: rd.Vehicle, design: rd.Design) -> float:
     """The rear roll-steer rate that makes A' = 0 (Problem 6.5), from the optimiser."""
-    study = Study(
-        vehicle,
-        design,
-        variables=(Variable("roll_steer_rear", -0.5, 0.5),),
-        targets=(Target("equivalent_stability_factor", 0.0),),
-    )
-    result = optimize(study)
+    result = optimize(neutral_steer_study(vehicle, design))
     if not result.success:
         raise SystemExit(f"could not find the neutral roll steer: {result.message}")
     return result.design.roll_steer_rear

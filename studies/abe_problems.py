@@ -18,43 +18,13 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from _abe import neutral_steer_study, problem_car  # noqa: E402
 
 import rolldesign as rd  # noqa: E402
 from rolldesign.model import handling  # noqa: E402
 from rolldesign.optimize import Study, Target, Variable, optimize  # noqa: E402
 from rolldesign.output import output_folder, save_figure  # noqa: E402
 from rolldesign.units import convert  # noqa: E402
-
-G = 9.80665
-
-
-def problem_car(**changes) -> tuple[rd.Vehicle, rd.Design]:
-    """Problems 6.1-6.2: m_S = 1400 kg, h_s = 0.52 m (roll axis on the ground), K_phi = 65 + 35 kN m/rad."""
-    vehicle = dict(
-        mass=1500,
-        sprung_mass=1400,
-        yaw_inertia=2500,
-        roll_inertia=500,
-        cg_to_front_axle=1.1,
-        cg_to_rear_axle=1.6,
-        cg_height=0.52,
-        track_front=1.5,
-        track_rear=1.5,
-        cornering_stiffness_front="60 kN/rad",
-        cornering_stiffness_rear="60 kN/rad",
-        camber_stiffness_front="6 kN/rad",
-        camber_stiffness_rear="6 kN/rad",
-        roll_damping=5000,
-    )
-    design = dict(
-        roll_stiffness_front="65 kN*m/rad",
-        roll_stiffness_rear="35 kN*m/rad",
-        roll_centre_height_front=0.0,
-        roll_centre_height_rear=0.0,
-    )
-    for key, value in changes.items():
-        (vehicle if key in rd.Vehicle.field_names() else design)[key] = value
-    return rd.Vehicle(**vehicle), rd.Design(**design)
 
 
 def main() -> None:
@@ -102,13 +72,7 @@ def main() -> None:
     # 6.5: the oversteering car of Fig. 6.24 (l = 2.6 m, l_f = 1.5 m) made neutral by rear roll steer
     os_vehicle, os_design = problem_car(cg_to_front_axle=1.5, cg_to_rear_axle=1.1)
     before = rd.evaluate(os_vehicle, os_design, 20.0)
-    study = Study(
-        os_vehicle,
-        os_design,
-        variables=(Variable("roll_steer_rear", -0.5, 0.5),),
-        targets=(Target("equivalent_stability_factor", 0.0),),
-    )
-    result = optimize(study)
+    result = optimize(neutral_steer_study(os_vehicle, os_design))
     after = rd.evaluate(result.vehicle, result.design, 20.0)
     print(
         f"6.5  oversteering car (A = {before['stability_factor']:.2e} s^2/m^2, critical speed "
