@@ -46,12 +46,13 @@ def main() -> None:
     fig, ax = plt.subplots(figsize=(7, 4.8))
     for (label, (vehicle, design)), colour in zip(cars.items(), ("0.4", "C0")):
         for a_g, style in ((0.3, "--"), (0.6, "-")):
-            # front stiffness swept with the rear following, so the total stays fixed
-            values = []
-            for front in total * splits:
-                d = design.replace(roll_stiffness_front=front, roll_stiffness_rear=total - front)
-                values.append(rd.evaluate(vehicle, d, 27.8, lateral_acceleration=a_g * G)["understeer_gradient"])
-            deg_per_g = [convert(u, "rad/(m/s**2)", "deg/g") for u in values]
+            # front stiffness swept with the rear following, so the total stays fixed: one bulk evaluation
+            front = total * splits
+            swept = design.replace(roll_stiffness_front=front, roll_stiffness_rear=total - front)
+            m = rd.evaluate(vehicle, swept, 27.8, a_g * G, metrics=["understeer_gradient"])
+            if vehicle.tyre is not None and not m["steady_state_exists"].all():
+                raise SystemExit(f"{label}: {a_g} g is beyond the limit for part of the sweep")
+            deg_per_g = convert(m["understeer_gradient"], "rad/(m/s**2)", "deg/g").tolist()
             data[f"{label} at {a_g} g"] = deg_per_g
             ax.plot(100 * splits, deg_per_g, style, color=colour, label=f"{label}, {a_g} g")
     vehicle, design = cars["load-sensitive tyre"]

@@ -36,13 +36,15 @@ def test_abe_problems_prints_the_textbook_answers(tmp_path):
     [
         ("abe_fig_6_24.py", "fig_6_24.png"),
         ("pareto_understeer_damping.py", "pareto.png"),
-        ("roll_balance.py", "roll_balance.png"),
     ],
 )
 def test_study_scripts_write_their_figures(tmp_path, script, figure):
-    out = _run(script, "--out", str(tmp_path))
-    assert (tmp_path / figure).stat().st_size > 20_000
-    assert (tmp_path / figure).with_suffix(".svg").read_text().lstrip().startswith("<?xml")
+    _check_figures(_run(script, "--out", str(tmp_path)), tmp_path / figure)
+
+
+def _check_figures(out: str, figure) -> None:
+    assert figure.stat().st_size > 20_000
+    assert figure.with_suffix(".svg").read_text().lstrip().startswith("<?xml")
     assert "wrote" in out
 
 
@@ -63,7 +65,7 @@ def test_roll_balance_split_moves_understeer_only_with_load_sensitive_tyres(tmp_
 
     import numpy as np
 
-    _run("roll_balance.py", "--out", str(tmp_path))
+    _check_figures(_run("roll_balance.py", "--out", str(tmp_path)), tmp_path / "roll_balance.png")  # run once
     data = json.loads((tmp_path / "roll_balance.json").read_text())["understeer_gradient_deg_per_g"]
     for a_g in ("0.3", "0.6"):
         linear = np.array(data[f"linear tyre at {a_g} g"])
