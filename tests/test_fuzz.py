@@ -8,9 +8,9 @@ import io
 import json
 import math
 import os
-import tempfile
 from pathlib import Path
 
+import pytest
 from conftest import SEDAN
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -20,7 +20,6 @@ from rolldesign.cli import main
 from rolldesign.optimize import load_study
 from rolldesign.optimize.study import KNOWN_METRICS, variable_names
 
-FOLDER = Path(tempfile.mkdtemp(prefix="rolldesign-fuzz-"))
 #: ROLLDESIGN_FUZZ_EXAMPLES=5000 for a long hunt; the default keeps the suite fast.
 SETTINGS = settings(
     max_examples=int(os.environ.get("ROLLDESIGN_FUZZ_EXAMPLES", "150")),
@@ -84,8 +83,14 @@ documents = st.dictionaries(
 )
 
 
-def _write(name: str, content: bytes) -> Path:
-    path = FOLDER / name
+@pytest.fixture(scope="module")
+def folder(tmp_path_factory) -> Path:
+    """One folder for the whole module (hypothesis examples reuse it; pytest removes it)."""
+    return tmp_path_factory.mktemp("fuzz")
+
+
+def _write(folder: Path, name: str, content: bytes) -> Path:
+    path = folder / name
     path.write_bytes(content)
     return path
 
@@ -113,16 +118,16 @@ def _cli_exits_0_or_2_with_one_line(path: Path) -> None:
 
 @SETTINGS
 @given(st.binary(max_size=200))
-def test_random_bytes(content):
-    path = _write("bytes.toml", content)
+def test_random_bytes(folder, content):
+    path = _write(folder, "bytes.toml", content)
     _api_raises_only_rolldesign_errors(path)
     _cli_exits_0_or_2_with_one_line(path)
 
 
 @SETTINGS
 @given(documents)
-def test_random_toml_documents(document):
-    path = _write("document.toml", toml_document(document).encode("utf-8", "surrogatepass"))
+def test_random_toml_documents(folder, document):
+    path = _write(folder, "document.toml", toml_document(document).encode("utf-8", "surrogatepass"))
     _api_raises_only_rolldesign_errors(path)
     _cli_exits_0_or_2_with_one_line(path)
 
@@ -133,12 +138,12 @@ CAR_KEYS = [line.split(" = ")[0] for line in CAR_LINES if " = " in line and not 
 
 @SETTINGS
 @given(st.lists(st.tuples(st.sampled_from(CAR_KEYS), values), min_size=1, max_size=3))
-def test_the_sedan_with_random_values(changes):
+def test_the_sedan_with_random_values(folder, changes):
     """Deeper than random documents: a valid car with up to three values replaced reaches `evaluate`."""
     lines = list(CAR_LINES)
     for key, value in changes:
         lines = [f"{key} = {toml_value(value)}" if line.startswith(f"{key} = ") else line for line in lines]
-    path = _write("sedan.toml", ("\n".join(lines) + "\n").encode("utf-8", "surrogatepass"))
+    path = _write(folder, "sedan.toml", ("\n".join(lines) + "\n").encode("utf-8", "surrogatepass"))
     _api_raises_only_rolldesign_errors(path)
     _cli_exits_0_or_2_with_one_line(path)
 
