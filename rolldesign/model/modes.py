@@ -35,10 +35,10 @@ from types import SimpleNamespace
 import casadi as ca
 
 from ..params import Vehicle
-from .geometry import Expr, roll_arm
+from .geometry import Expr
 from .handling import natural_frequency_squared, yaw_damping_coefficient
 from .symbols import symbols
-from .three_dof import matrices
+from .three_dof import inertial_coupling, matrices
 
 #: Coupling steps of the continuation from the uncoupled system (c = 1/K, ..., 1).
 CONTINUATION_STEPS = 24
@@ -148,9 +148,8 @@ def partial_fractions(numerator, first, second):
 
 def _path_vehicle(v, d, coupling):
     """The vehicle on the continuation path: I_phi lowered so that I_phi - (m_S h_s)^2/m - I_xz^2/I is kept."""
-    reduction = (v.sprung_mass * roll_arm(v, d)) ** 2 / v.mass + v.roll_yaw_product**2 / v.yaw_inertia
     fields = {name: getattr(v, name) for name in Vehicle.field_names()}
-    fields["roll_inertia"] = v.roll_inertia - (1 - coupling**2) * reduction
+    fields["roll_inertia"] = v.roll_inertia - (1 - coupling**2) * inertial_coupling(v, d)
     return SimpleNamespace(**fields)
 
 
@@ -185,7 +184,7 @@ def factorise(v, d, speed) -> ModeFactors:
         Forward speed V [m/s].
     """
     A0 = _state_matrix(v, d, speed, 0.0)
-    nodes = [tuple(characteristic_polynomial(_state_matrix(v, d, speed, c))[0]) for c in (0.0, 0.5)]
+    nodes = [tuple(characteristic_polynomial(A)[0]) for A in (A0, _state_matrix(v, d, speed, 0.5))]
     coefficients, adjugate = characteristic_polynomial(_state_matrix(v, d, speed, 1.0))
     quartic = tuple(coefficients)
     nodes.append(quartic)
@@ -221,19 +220,26 @@ def factorise(v, d, speed) -> ModeFactors:
     return ModeFactors(quartic, yaw, roll, residual, share, tuple(adjugate))
 
 
-_CACHE: list[tuple[tuple, ModeFactors]] = []
+def memoised_by_identity(build):
+    """``build(v, d, speed)`` memoised on the identity of its arguments (SX namespaces are not hashable),
+    so that every metric reading it shares one graph; the last four results are kept."""
+    cache: list[tuple[tuple, object]] = []
+
+    def memoised(v, d, speed):
+        key = (v, d, speed)
+        for cached_key, value in cache:
+            if all(a is b for a, b in zip(cached_key, key)):
+                return value
+        value = build(v, d, speed)
+        cache.append((key, value))
+        del cache[:-4]
+        return value
+
+    memoised.__doc__ = build.__doc__
+    return memoised
 
 
-def mode_factors(v, d, speed) -> ModeFactors:
-    """`factorise`, memoised on the identity of (v, d, speed) so that every metric shares one graph."""
-    key = (v, d, speed)
-    for cached_key, value in _CACHE:
-        if all(a is b for a, b in zip(cached_key, key)):
-            return value
-    value = factorise(v, d, speed)
-    _CACHE.append((key, value))
-    del _CACHE[:-4]
-    return value
+mode_factors = memoised_by_identity(factorise)
 
 
 def natural_frequency(factor) -> Expr:

@@ -23,7 +23,7 @@ import math
 import casadi as ca
 
 from .geometry import Expr
-from .modes import max_real_part, mode_factors, partial_fractions
+from .modes import max_real_part, memoised_by_identity, mode_factors, partial_fractions
 from .three_dof import state_space_matrices
 
 #: Grid points of the search for the peak and the 90 % crossing.
@@ -143,15 +143,9 @@ def numerator(v, d, speed, row: int) -> tuple[Expr, Expr, Expr, Expr]:
     return tuple(ca.mtimes(ca.mtimes(C[row, :], adjugate[k]), B) for k in range(4))
 
 
-_CACHE: list[tuple[tuple, dict]] = []
-
-
+@memoised_by_identity
 def step_metrics(v, d, speed) -> dict[str, Expr]:
     """Yaw-rate response time, peak time, overshoot and roll-angle overshoot (SX), memoised per (v, d, V)."""
-    key = (v, d, speed)
-    for cached_key, value in _CACHE:
-        if all(a is b for a, b in zip(cached_key, key)):
-            return value
     factors = mode_factors(v, d, speed)
     yaw_rate = StepOutput(numerator(v, d, speed, 0), factors.yaw, factors.roll)
     roll = StepOutput(numerator(v, d, speed, 2), factors.yaw, factors.roll)
@@ -161,12 +155,9 @@ def step_metrics(v, d, speed) -> dict[str, Expr]:
     roll_values = [roll.normalised(t, basis)[0] for t, basis in zip(grid, bases)]
     peak_time, overshoot = peak(yaw_rate, grid, yaw_values, h)
     _, roll_overshoot = peak(roll, grid, roll_values, h)
-    value = {
+    return {
         "yaw_rate_response_time": crossing_time(yaw_rate, grid, yaw_values, 0.9),
         "yaw_rate_peak_time": peak_time,
         "yaw_rate_overshoot": overshoot,
         "roll_angle_overshoot": roll_overshoot,
     }
-    _CACHE.append((key, value))
-    del _CACHE[:-4]
-    return value

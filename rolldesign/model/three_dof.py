@@ -43,11 +43,16 @@ def roll_yaw_moment_coefficient(v, d):
     )
 
 
+def inertial_coupling(v, d):
+    """(m_S h_s)^2 / m + I_xz^2 / I [kg m^2]: the roll inertia the roll-yaw coupling takes up (section 8)."""
+    return (v.sprung_mass * roll_arm(v, d)) ** 2 / v.mass + v.roll_yaw_product**2 / v.yaw_inertia
+
+
 def reduced_roll_inertia(v, d):
     """I_phi - (m_S h_s)^2 / m - I_xz^2 / I [kg m^2]: > 0 exactly when the mass matrix of the 3-DOF model
     is positive definite. I_phi is about the roll axis (I_xxS + m_S h_s^2), so a consistent car always
     has it; a fixed I_phi with roll centres that move h_s can lose it (section 8)."""
-    return v.roll_inertia - (v.sprung_mass * roll_arm(v, d)) ** 2 / v.mass - v.roll_yaw_product**2 / v.yaw_inertia
+    return v.roll_inertia - inertial_coupling(v, d)
 
 
 def matrices(v, d, speed, coupling=1.0) -> tuple[ca.SX, ca.SX, ca.SX]:
