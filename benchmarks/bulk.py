@@ -16,7 +16,8 @@ from _common import main, median_time
 
 import rolldesign as rd
 from rolldesign import vectorize
-from rolldesign.model.metrics import STEADY_STATE_METRICS, compiled_model
+from rolldesign.model.compiled import compiled_model
+from rolldesign.model.registry import STEADY_STATE_METRICS
 from rolldesign.model.symbols import vehicle_values
 
 SPEED, LATERAL_ACCELERATION = 27.8, 3.0

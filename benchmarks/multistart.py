@@ -18,7 +18,7 @@ from pathlib import Path
 
 from _common import main
 
-from rolldesign.optimize import load_study, optimize
+from rolldesign.optimization import load_study, optimize
 
 STUDIES = {
     "default": files("rolldesign") / "examples" / "default_study.toml",

@@ -16,9 +16,9 @@ import numpy as np
 from _common import main
 from scipy.optimize import minimize
 
-from rolldesign.optimize import Target, load_study, optimize
-from rolldesign.optimize.numbers import numbers_of, structure_of
-from rolldesign.optimize.problem import Problem, problem_for
+from rolldesign.optimization import Target, load_study, optimize
+from rolldesign.optimization.encoding import numbers_of, structure_of
+from rolldesign.optimization.problem import Problem, problem_for
 
 
 def _slsqp(problem, g_fn, numbers):

@@ -16,28 +16,46 @@ from .errors import (
     TransientError,
 )
 
-#: Public name -> the module that defines it. They are imported on first use (PEP 562), so that
+#: Public name -> the module that defines it. No submodule of rolldesign is named like a public name
+#: (``rolldesign.optimization`` holds `optimize`, ``rolldesign.analysis`` the analyses), so importing a
+#: submodule never rebinds one of these (tests/test_architecture.py). They are imported on first use (PEP 562), so that
 #: ``import rolldesign`` and the ``rolldesign`` command start without CasADi, and a Ctrl-C while it
 #: loads is handled by the command line like any other.
 _LAZY = {
-    **dict.fromkeys(("HandlingDiagram", "handling_diagram"), ".diagram"),
+    **dict.fromkeys(("HandlingDiagram", "handling_diagram"), ".analysis.diagram"),
     "load": ".files",
     **dict.fromkeys(("FLAGS", "METRICS", "TYRE_METRICS", "StateSpace", "evaluate", "state_space"), ".model"),
     **dict.fromkeys(
         ("Constraint", "Objective", "Result", "Study", "Target", "Variable", "load_study", "optimize", "optimize_many"),
-        ".optimize",
+        ".optimization",
     ),
+    **dict.fromkeys(("ParetoFront", "pareto"), ".optimization.pareto_front"),
+    **dict.fromkeys(("Sensitivity", "sensitivity"), ".analysis.local_sensitivity"),
+    **dict.fromkeys(("Sweep", "sweep"), ".analysis.parameter_sweep"),
     **dict.fromkeys(("Design", "Tyre", "TyreModel", "Vehicle"), ".params"),
-    **dict.fromkeys(("frequency_response", "modes", "step_response", "transient_metrics"), ".transient"),
+    **dict.fromkeys(("frequency_response", "modes", "step_response", "transient_metrics"), ".analysis.transient"),
 }
 
 if TYPE_CHECKING:
-    from .diagram import HandlingDiagram, handling_diagram
+    from .analysis.diagram import HandlingDiagram, handling_diagram
+    from .analysis.local_sensitivity import Sensitivity, sensitivity
+    from .analysis.parameter_sweep import Sweep, sweep
+    from .analysis.transient import frequency_response, modes, step_response, transient_metrics
     from .files import load
     from .model import FLAGS, METRICS, TYRE_METRICS, StateSpace, evaluate, state_space
-    from .optimize import Constraint, Objective, Result, Study, Target, Variable, load_study, optimize, optimize_many
+    from .optimization import (
+        Constraint,
+        Objective,
+        Result,
+        Study,
+        Target,
+        Variable,
+        load_study,
+        optimize,
+        optimize_many,
+    )
+    from .optimization.pareto_front import ParetoFront, pareto
     from .params import Design, Tyre, TyreModel, Vehicle
-    from .transient import frequency_response, modes, step_response, transient_metrics
 
 
 def __getattr__(name: str):
@@ -65,11 +83,14 @@ __all__ = [
     "InputError",
     "LimitExceededError",
     "Objective",
+    "ParetoFront",
     "Result",
+    "Sensitivity",
     "RollInstabilityError",
     "RolldesignError",
     "StateSpace",
     "Study",
+    "Sweep",
     "Target",
     "TransientError",
     "Tyre",
@@ -84,7 +105,10 @@ __all__ = [
     "modes",
     "optimize",
     "optimize_many",
+    "pareto",
+    "sensitivity",
     "state_space",
     "step_response",
+    "sweep",
     "transient_metrics",
 ]

@@ -26,7 +26,8 @@ class _Parser(argparse.ArgumentParser):
 
 def _cmd_evaluate(args: argparse.Namespace) -> int:
     from .files import load
-    from .model.metrics import evaluate, operating_point
+    from .model.evaluation import evaluate
+    from .model.guards import operating_point
     from .report import json_safe, metrics_report
 
     vehicle, design = load(args.file)
@@ -42,7 +43,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
 def _cmd_optimize(args: argparse.Namespace) -> int:
     from importlib.resources import files
 
-    from .optimize import load_study, optimize
+    from .optimization import load_study, optimize
     from .output import output_folder, save_figure, write_json
 
     path = args.study or str(files("rolldesign") / "examples" / "default_study.toml")
@@ -53,7 +54,7 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
     )
     data = result.to_dict(timing=False)  # byte-identical output for the same study
     if folder is not None:
-        from .optimize.figures import design_change_figure
+        from .optimization.figures import design_change_figure
 
         write_json(folder / "result.json", data)
         save_figure(design_change_figure(study, result), folder / "design_change.png", dpi=120)
@@ -71,9 +72,9 @@ DEFAULT_SENSITIVITY_METRICS = ("understeer_gradient", "damping_ratio", "natural_
 
 
 def _cmd_sensitivity(args: argparse.Namespace) -> int:
+    from .analysis.local_sensitivity import sensitivity
     from .files import load
     from .output import output_folder, save_figure, write_json
-    from .sensitivity import sensitivity
 
     vehicle, design = load(args.file)
     metrics = [m.strip() for m in args.metrics.split(",")] if args.metrics else list(DEFAULT_SENSITIVITY_METRICS)
@@ -92,11 +93,11 @@ def _cmd_sensitivity(args: argparse.Namespace) -> int:
 
 
 def _cmd_response(args: argparse.Namespace) -> int:
+    from .analysis.transient import modes, transient_metrics
     from .files import load
-    from .model.metrics import operating_point
+    from .model.guards import operating_point
     from .output import output_folder, write_json
     from .report import json_safe, response_report
-    from .transient import modes, transient_metrics
 
     vehicle, design = load(args.file)
     speed, _ = operating_point(args.speed)
@@ -123,9 +124,9 @@ def _cmd_response(args: argparse.Namespace) -> int:
 
 
 def _cmd_handling(args: argparse.Namespace) -> int:
-    from .diagram import handling_diagram
+    from .analysis.diagram import handling_diagram
     from .files import load
-    from .model.metrics import operating_point
+    from .model.guards import operating_point
     from .units import convert
 
     vehicle, design = load(args.file)
@@ -191,7 +192,7 @@ def _quantity(text: str) -> float | str:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from .diagram import DEFAULT_POINTS
+    from .analysis.diagram import DEFAULT_POINTS
 
     parser = _Parser(
         prog="rolldesign",

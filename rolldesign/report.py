@@ -6,7 +6,8 @@ import math
 from collections.abc import Mapping
 from functools import cache
 
-from .model.metrics import FLAGS, METRICS, MODE_METRICS, TYRE_METRICS
+from .model.flags import FLAGS
+from .model.registry import METRICS, MODE_METRICS, TYRE_METRICS
 from .units import convert
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from importlib.resources import files
 
 import rolldesign as rd
-from rolldesign.optimize import Study, Target, Variable
+from rolldesign.optimization import Study, Target, Variable
 
 
 def problem_car(**changes) -> tuple[rd.Vehicle, rd.Design]:

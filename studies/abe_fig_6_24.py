@@ -23,7 +23,7 @@ import numpy as np  # noqa: E402
 from _abe import neutral_steer_study  # noqa: E402
 
 import rolldesign as rd  # noqa: E402
-from rolldesign.optimize import optimize  # noqa: E402
+from rolldesign.optimization import optimize  # noqa: E402
 from rolldesign.output import output_folder, save_figure  # noqa: E402
 
 HERE = Path(__file__).resolve().parent

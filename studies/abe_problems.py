@@ -22,7 +22,7 @@ from _abe import neutral_steer_study, problem_car  # noqa: E402
 
 import rolldesign as rd  # noqa: E402
 from rolldesign.model import handling  # noqa: E402
-from rolldesign.optimize import Study, Target, Variable, optimize  # noqa: E402
+from rolldesign.optimization import Study, Target, Variable, optimize  # noqa: E402
 from rolldesign.output import output_folder, save_figure  # noqa: E402
 from rolldesign.units import convert  # noqa: E402
 

@@ -15,8 +15,8 @@ import argparse
 from importlib.resources import files
 from pathlib import Path
 
-from rolldesign.optimize import Objective, load_study
-from rolldesign.optimize.pareto import pareto, pareto_figure
+from rolldesign.optimization import Objective, load_study
+from rolldesign.optimization.pareto_front import pareto, pareto_figure
 from rolldesign.output import output_folder, save_figure, write_json
 from rolldesign.report import format_table
 from rolldesign.units import convert

@@ -19,7 +19,7 @@ from conftest import ROOT, SEDAN
 import rolldesign as rd
 from rolldesign import cli
 from rolldesign.cli import main
-from rolldesign.optimize import Constraint, Objective, Study, Target, Variable, load_study, optimize
+from rolldesign.optimization import Constraint, Objective, Study, Target, Variable, load_study, optimize
 
 CAR = SEDAN.read_text()
 CAR_PATH = SEDAN.as_posix()

@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import rolldesign as rd
-from rolldesign.model.metrics import MODE_METRICS, RESPONSE_METRICS, STEADY_STATE_METRICS
+from rolldesign.model.registry import MODE_METRICS, RESPONSE_METRICS, STEADY_STATE_METRICS
 
 
 def _same(a: float, b: float, rtol: float = 1e-13) -> bool:

@@ -10,7 +10,7 @@ import sys
 
 from conftest import SEDAN_TYRES, STUDIES
 
-from rolldesign.optimize import load_study, optimize
+from rolldesign.optimization import load_study, optimize
 
 TYRE_CAR = SEDAN_TYRES.as_posix()
 STUDY = (STUDIES / "understeer_and_damping.toml").as_posix()

@@ -12,7 +12,7 @@ from conftest import SEDAN_TYRES, oversteering_textbook_car, textbook_car
 
 import rolldesign as rd
 from rolldesign.cli import main
-from rolldesign.model.metrics import RESPONSE_METRICS
+from rolldesign.model.registry import RESPONSE_METRICS
 
 
 def _neutral():

@@ -10,10 +10,10 @@ import pytest
 from conftest import DEFAULT_STUDY
 
 import rolldesign as rd
-from rolldesign.optimize import Objective, load_study
-from rolldesign.optimize.pareto import pareto
-from rolldesign.sensitivity import sensitivity
-from rolldesign.sweep import sweep
+from rolldesign.analysis.local_sensitivity import sensitivity
+from rolldesign.analysis.parameter_sweep import sweep
+from rolldesign.optimization import Objective, load_study
+from rolldesign.optimization.pareto_front import pareto
 from rolldesign.vectorize import NumpyFunction
 
 DEFAULT = DEFAULT_STUDY

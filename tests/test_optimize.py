@@ -8,8 +8,8 @@ import pytest
 from conftest import DEFAULT_STUDY, SEDAN_TYRES, STUDIES
 
 import rolldesign as rd
-from rolldesign.optimize import Constraint, Objective, Study, Target, Variable, load_study, optimize
-from rolldesign.optimize.problem import Problem
+from rolldesign.optimization import Constraint, Objective, Study, Target, Variable, load_study, optimize
+from rolldesign.optimization.problem import Problem
 from rolldesign.units import convert
 
 DEFAULT = DEFAULT_STUDY

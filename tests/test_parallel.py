@@ -9,7 +9,7 @@ import pytest
 from conftest import DEFAULT_STUDY
 
 import rolldesign as rd
-from rolldesign.optimize import Target, load_study, optimize, optimize_many
+from rolldesign.optimization import Target, load_study, optimize, optimize_many
 
 DEFAULT = DEFAULT_STUDY
 

@@ -9,8 +9,8 @@ from conftest import DEFAULT_STUDY, STUDIES, oversteering_textbook_car
 
 import rolldesign as rd
 from rolldesign.cli import main
-from rolldesign.optimize import load_study, optimize
-from rolldesign.optimize import problem as problem_module
+from rolldesign.optimization import load_study, optimize
+from rolldesign.optimization import problem as problem_module
 
 DEFAULT = DEFAULT_STUDY
 INFEASIBLE = STUDIES / "infeasible_roll_versus_understeer.toml"
@@ -71,7 +71,7 @@ def test_a_solved_study_is_optimal(capsys):
 
 
 def test_nan_at_the_starting_point_is_reported_as_such(capfd):
-    from rolldesign.optimize import Study, Target, Variable
+    from rolldesign.optimization import Study, Target, Variable
 
     # an oversteering car read above its critical speed: natural_frequency is undefined at the start
     vehicle, design = oversteering_textbook_car()

@@ -9,7 +9,7 @@ import sys
 import pytest
 from conftest import DEFAULT_STUDY, STUDIES
 
-from rolldesign.optimize import load_study, optimize
+from rolldesign.optimization import load_study, optimize
 
 DEFAULT = DEFAULT_STUDY
 

@@ -11,7 +11,7 @@ from conftest import SEDAN, STUDIES
 
 import rolldesign as rd
 from rolldesign.cli import main
-from rolldesign.optimize import load_study
+from rolldesign.optimization import load_study
 
 CAR = SEDAN.as_posix()
 

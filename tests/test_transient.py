@@ -17,11 +17,11 @@ from hypothesis import assume, given, reject, settings
 from hypothesis import strategies as st
 
 import rolldesign as rd
-from rolldesign import transient
+from rolldesign.analysis import transient
 from rolldesign.cli import main
 from rolldesign.errors import TransientError
+from rolldesign.model.compiled import compiled_model
 from rolldesign.model.geometry import effective_roll_stiffness, roll_arm
-from rolldesign.model.metrics import compiled_model
 from rolldesign.model.symbols import design_values, vehicle_values
 
 

@@ -13,7 +13,8 @@ from hypothesis import strategies as st
 from scipy.optimize import minimize_scalar
 
 import rolldesign as rd
-from rolldesign.model import metrics, tyre
+from rolldesign import model as metrics
+from rolldesign.model import tyre
 from rolldesign.model.geometry import effective_roll_stiffness
 from rolldesign.model.symbols import design_values, symbols, vehicle_values
 from rolldesign.report import metrics_report

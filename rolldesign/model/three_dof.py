@@ -154,7 +154,7 @@ def state_space(vehicle: Vehicle, design: Design, speed: object) -> StateSpace:
         When the body is statically unstable in roll (the model has no meaningful equilibrium).
     """
     from .geometry import effective_roll_stiffness
-    from .metrics import check_roll_stability, operating_point
+    from .guards import check_roll_stability, operating_point
 
     speed, _ = operating_point(speed)
     check_roll_stability(effective_roll_stiffness(vehicle, design))

@@ -15,7 +15,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .. import transient  # noqa: E402
+from ..analysis import transient  # noqa: E402
 from ..errors import TransientError  # noqa: E402
 from ..output import save_figure
 from ..params import Design, Vehicle  # noqa: E402

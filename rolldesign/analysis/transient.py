@@ -14,13 +14,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import InputError, TransientError
-from .model import geometry, handling
-from .model.metrics import MODE_METRICS, RESPONSE_METRICS, evaluate, operating_point
-from .model.modes import factor_function
-from .model.symbols import design_values, vehicle_values
-from .model.three_dof import StateSpace, state_space
-from .params import Design, Vehicle
+from ..errors import InputError, TransientError
+from ..model import geometry, handling
+from ..model.evaluation import evaluate
+from ..model.guards import operating_point
+from ..model.modes import factor_function
+from ..model.registry import MODE_METRICS, RESPONSE_METRICS
+from ..model.symbols import design_values, vehicle_values
+from ..model.three_dof import StateSpace, state_space
+from ..params import Design, Vehicle
 
 #: What `transient_metrics` reports.
 _REPORTED = (*MODE_METRICS, *RESPONSE_METRICS)

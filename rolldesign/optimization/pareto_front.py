@@ -8,8 +8,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from ..model.metrics import metric_info
-from .diagnosis import at_label
+from ..model.registry import metric_info
+from .messages import at_label
 from .result import Result
 from .solve import optimize
 from .study import KNOWN_METRICS, Constraint, Objective, Study

@@ -14,7 +14,8 @@ from typing import Any
 
 from ..errors import InputError, suggest
 from ..files import car_of, check_keys, read_toml
-from ..model.metrics import METRICS, TYRE_METRICS, metric_info, registry, tyre_kind
+from ..model.compiled import registry, tyre_kind
+from ..model.registry import METRICS, TYRE_METRICS, metric_info
 from ..params import Design, Vehicle, car_field_info
 from ..units import shown, to_si
 

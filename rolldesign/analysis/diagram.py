@@ -18,11 +18,14 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError
-from .model.metrics import evaluate, metric_info, operating_point, tyre_kind
-from .output import output_folder, save_figure, write_atomic
-from .params import Design, Vehicle
-from .units import convert, to_si
+from ..errors import InputError
+from ..model.compiled import tyre_kind
+from ..model.evaluation import evaluate
+from ..model.guards import operating_point
+from ..model.registry import metric_info
+from ..output import output_folder, save_figure, write_atomic
+from ..params import Design, Vehicle
+from ..units import convert, to_si
 
 #: Arrays of a `HandlingDiagram`, one value per lateral acceleration (SI, see `metric_info` for units).
 COLUMNS = (

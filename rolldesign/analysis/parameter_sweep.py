@@ -14,11 +14,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import InputError
-from .files import suggest
-from .model.metrics import FLAGS, evaluate, metric_info, operating_point
-from .params import Design, Vehicle, car_field_info
-from .units import to_si
+from ..errors import InputError
+from ..files import suggest
+from ..model.evaluation import evaluate
+from ..model.flags import FLAGS
+from ..model.guards import operating_point
+from ..model.registry import metric_info
+from ..params import Design, Vehicle, car_field_info
+from ..units import to_si
 
 
 @dataclass(frozen=True)
@@ -106,7 +109,7 @@ def carpet_figure(result: Sweep, metrics: Sequence[str]):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .report import display_value
+    from ..report import display_value
 
     if len(result.axes) != 2:
         raise InputError(f"carpet_figure: needs a sweep over 2 parameters, got {len(result.axes)}")
@@ -130,7 +133,7 @@ def carpet_figure(result: Sweep, metrics: Sequence[str]):
 
 
 def _display_axis(name: str, values: np.ndarray) -> tuple[np.ndarray, str]:
-    from .report import display_value
+    from ..report import display_value
 
     info = car_field_info(name)
     return display_value(values, info["unit"], info["display"]), info["display"]

@@ -13,11 +13,13 @@ from functools import cache
 import casadi as ca
 import numpy as np
 
-from .interrupts import deferred_interrupt
-from .model.metrics import check_roll_stability, compiled_model, operating_point, tyre_kind, tyre_values, wanted_metrics
-from .model.symbols import design_values, vehicle_values
-from .params import Design, Vehicle, car_field_info
-from .report import display_factor, format_number, format_table
+from ..interrupts import deferred_interrupt
+from ..model.compiled import compiled_model, tyre_kind, tyre_values
+from ..model.evaluation import wanted_metrics
+from ..model.guards import check_roll_stability, operating_point
+from ..model.symbols import design_values, vehicle_values
+from ..params import Design, Vehicle, car_field_info
+from ..report import display_factor, format_number, format_table
 
 PARAMETERS = tuple(f"vehicle.{n}" for n in Vehicle.field_names()) + tuple(f"design.{n}" for n in Design.field_names())
 
@@ -69,7 +71,7 @@ class Sensitivity:
 
     def table(self, metric: str, top: int | None = 12) -> str:
         """Ranked text table: elasticity and derivative in display units."""
-        from .model.metrics import metric_info
+        from ..model.registry import metric_info
 
         info = metric_info(metric)
         rows = []

@@ -16,7 +16,8 @@ from typing import ClassVar
 import casadi as ca
 
 from ..interrupts import deferred_interrupt
-from ..model.metrics import MODE_METRICS, RESPONSE_METRICS, compiled_model
+from ..model.compiled import compiled_model
+from ..model.registry import MODE_METRICS, RESPONSE_METRICS
 from ..output import silenced_output
 from ..params import Design, Vehicle
 from .study import DERIVED_VARIABLES, VEHICLE_VARIABLES

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
 
-from ..model.metrics import metric_info
+from ..model.registry import metric_info
 from ..params import Design, Vehicle
 from ..report import display_factor, display_value, finite_or_none, format_number, format_table, json_safe
 from .study import OperatingPoint, baseline_value, variable_units
@@ -132,7 +132,7 @@ class Result:
 
     def metric_at(self, metric: str, point: OperatingPoint) -> float:
         """A metric of the returned design at an operating point (SI)."""
-        from ..model.metrics import evaluate
+        from ..model.evaluation import evaluate
 
         speed = point.speed if point.speed is not None else self.metrics_point.speed
         return evaluate(self.vehicle, self.design, speed, point.lateral_acceleration or 0.0)[metric]

@@ -1,0 +1,192 @@
+"""`evaluate`: the metrics of one car or of millions, SI, with the flags of `flags`.
+
+One car calls the compiled CasADi Function of the car's tyre kind (`compiled`); arrays replay the
+same SX graph with numpy (`rolldesign.vectorize`). Only the metrics asked for (and those the flags
+read) are computed.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from functools import cache
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from ..errors import InputError, suggest
+from ..interrupts import deferred_interrupt
+from ..params import Design, Vehicle, batch_shape
+from ..vectorize import NumpyFunction
+from .compiled import CSE, _steady_state, _tyre_inputs, expressions, registry, tyre_kind, tyre_values
+from .flags import compute_flags, raise_for_steady_state
+from .guards import check_roll_stability, operating_point
+from .registry import CONDITIONAL, TRANSIENT_METRICS, TYRE_METRICS
+from .symbols import design_values, symbols, vehicle_values
+
+
+def wanted_metrics(kind: str, metrics: Sequence[str] | str | None) -> tuple[str, ...]:
+    """The metric names asked for (default: all of the tyre model kind), checked, without repeats.
+
+    Raises
+    ------
+    InputError
+        For a name that is not a metric of ``kind`` (with the nearest names).
+    """
+    names = tuple(registry(kind))
+    if metrics is None:
+        return names
+    if isinstance(metrics, str):
+        metrics = [metrics]
+    for name in metrics:
+        if name in TYRE_METRICS and name not in names:
+            raise InputError(f"metrics: {name!r} needs load-sensitive tyres (a [tyre] table)")
+        if name not in names:
+            raise InputError(f"metrics: unknown metric {name!r}{suggest(name, names)}")
+    return tuple(dict.fromkeys(metrics))
+
+
+def _needed(kind: str, wanted: tuple[str, ...]) -> tuple[str, ...]:
+    """The metrics to compute: those asked for and those the flags read."""
+    extra = ["effective_roll_stiffness", "equivalent_stability_factor", "natural_frequency_squared"]
+    if TRANSIENT_METRICS & set(wanted):
+        extra += ["reduced_roll_inertia", "mode_residual", "max_real_eigenvalue"]
+    if kind == "load_sensitive":
+        extra += ["lateral_acceleration_limit", "limit_balance", *_WHEEL_LOADS]
+    return tuple(dict.fromkeys((*wanted, *extra)))
+
+
+_WHEEL_LOADS = ("inner_wheel_load_front", "outer_wheel_load_front", "inner_wheel_load_rear", "outer_wheel_load_rear")
+
+
+@cache
+def _evaluation(kind: str, names: tuple[str, ...]) -> ca.Function:
+    """(vehicle, design, speed, a_y, tyre) -> (``names``' metrics, steady-state residuals), one CSE graph.
+
+    With load-sensitive tyres the second output holds the scaled residuals of the steady state the
+    metrics were read from: rows slip (2), limit (4), curvature (2) (empty for linear tyres).
+    """
+    s = symbols()
+    _, tyre = _tyre_inputs(kind)
+    exprs = expressions(kind)
+    steady = _steady_state(kind)
+    residuals = ca.SX(0, 1) if steady is None else steady.diagnostics()
+    with deferred_interrupt():  # building runs in CasADi's C++, which may drop a Ctrl-C
+        return ca.Function(
+            "rolldesign_evaluation",
+            [s.vehicle_vector, s.design_vector, s.speed, s.lateral_acceleration, tyre],
+            [ca.vertcat(*(exprs[n] for n in names)), residuals],
+            ["vehicle", "design", "speed", "lateral_acceleration", "tyre"],
+            ["metrics", "residuals"],
+            CSE,
+        )
+
+
+@cache
+def _replay(kind: str, names: tuple[str, ...]) -> NumpyFunction:
+    return NumpyFunction(_evaluation(kind, names))
+
+
+def _raw(
+    kind: str, rows: tuple, speed, a_y, names: tuple[str, ...], batch: bool, progress=None
+) -> tuple[dict[str, Any], np.ndarray]:
+    """Metric values and steady-state residuals: floats for one car (the casadi Function), arrays for
+    many (its numpy replay). ``rows`` are the vehicle, design and tyre values (`vehicle_values`,
+    `design_values`, `tyre_values`)."""
+    v, d, tyre = rows
+    if batch:
+        out, residuals = _replay(kind, names).rows(v, d, [speed], [a_y], tyre, progress=progress)
+    else:
+        out, residuals = (np.asarray(x) for x in _evaluation(kind, names)(v, d, speed, a_y, tyre))
+        out = out.ravel()
+    return dict(zip(names, out)), residuals
+
+
+def evaluate(
+    vehicle: Vehicle,
+    design: Design,
+    speed: object,
+    lateral_acceleration: object = 0.0,
+    metrics: Sequence[str] | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> dict[str, Any]:
+    """Metrics of a car at a speed (and steady lateral acceleration), SI; for one car or millions.
+
+    Parameters
+    ----------
+    vehicle, design
+        The car and its roll design. Any numeric field may be a numpy array (``design.replace(
+        roll_stiffness_front=np.linspace(2e4, 8e4, 100))``): the fields, ``speed`` and
+        ``lateral_acceleration`` broadcast against each other like numpy arrays and every value
+        returned is an array of the broadcast shape (bulk evaluation: the same SX graph replayed
+        with numpy, `rolldesign.vectorize`, about 10^7 designs/s for the steady-state metrics).
+    speed
+        Forward speed V [m/s] (> 0), a unit string ("100 km/h") or an array [m/s].
+    lateral_acceleration
+        Steady lateral acceleration a_y [m/s^2], a unit string ("0.5 g") or an array; only the
+        per-a_y quantities (roll angle, steer angle, slip angles, wheel loads) depend on it.
+    metrics
+        Names to compute (default: all of the car's tyre model). Asking only for what is needed
+        keeps bulk evaluation fast: the transient metrics are most of the graph.
+    progress
+        Bulk evaluation only: called with (designs done, total) as the work proceeds.
+
+    Returns
+    -------
+    dict
+        Metric name -> SI value (see `METRICS` and, for a car with load-sensitive tyres,
+        `TYRE_METRICS` for units), then the flags of `FLAGS` (1.0/0.0): where a flag is 0.0 the
+        metrics it covers are NaN, never a silent number. For one car, ``characteristic_speed`` is
+        present only for an understeering car and ``critical_speed`` only for an oversteering one
+        (neither at neutral steer, A' = 0); for arrays both are present, NaN where undefined.
+        ``oscillatory_yaw_mode`` = 0 (P'^2 <= 0, the equivalent 2-DOF car at or above its critical
+        speed) blanks ``natural_frequency`` and ``damping_ratio``; ``above_critical_speed`` marks a
+        ``yaw_rate_gain`` (then negative) that belongs to an unstable equilibrium. The transient metrics are
+        qualified by ``roll_inertia_consistent``, ``modes_converged`` and ``directionally_stable``
+        (docs/transient.md). With load-sensitive tyres ``wheel_lift_front`` /
+        ``wheel_lift_rear`` are 1.0 when that axle's inner tyre has lifted (section 4 load <= 0; it
+        then makes no force); the yaw-rate gain, natural frequency, damping and stability factors
+        stay those of the linearisation at a_y = 0.
+
+    Raises
+    ------
+    InputError
+        For a bad speed, lateral acceleration or metric name, or arrays that do not broadcast.
+    RollInstabilityError
+        One car only: the body is statically unstable in roll (K_phi <= m_S g h_s). Arrays flag it
+        in ``roll_stable`` instead.
+    LimitExceededError
+        One car with load-sensitive tyres: |a_y| is beyond `lateral_acceleration_limit` (no steady
+        state). Arrays flag it in ``steady_state_exists``.
+    ConvergenceError
+        One car with load-sensitive tyres: a Newton solve did not converge (within a hair of the
+        limit). Arrays flag it in ``steady_state_converged``.
+    """
+    if not isinstance(vehicle, Vehicle):
+        raise InputError(f"vehicle: expected a rolldesign.Vehicle, got {type(vehicle).__name__}")
+    if not isinstance(design, Design):
+        raise InputError(f"design: expected a rolldesign.Design, got {type(design).__name__}")
+    speed, a_y = operating_point(speed, lateral_acceleration)
+    kind = tyre_kind(vehicle)
+    wanted = wanted_metrics(kind, metrics)
+    rows = (vehicle_values(vehicle), design_values(design), tyre_values(vehicle))
+    values = (speed, a_y, *(x for row in rows for x in row))
+    shape = batch_shape(*values)
+    batch = any(isinstance(x, np.ndarray) for x in values)  # (a 1-element array is a batch of one)
+    raw, residuals = _raw(kind, rows, speed, a_y, _needed(kind, wanted), batch, progress)
+    flags = compute_flags(raw, kind, wanted, speed, residuals, a_y, batch)
+    if batch:
+        result = {name: np.broadcast_to(raw[name], shape) for name in wanted}
+        return result | {name: np.broadcast_to(np.asarray(flag, dtype=float), shape) for name, flag in flags.items()}
+    check_roll_stability(float(raw["effective_roll_stiffness"]))
+    if kind == "load_sensitive":
+        raise_for_steady_state(float(a_y), raw, flags)
+    result = {name: float(raw[name]) for name in wanted}
+    for name in CONDITIONAL & set(wanted):
+        if not math.isfinite(result[name]):
+            del result[name]
+    return result | {name: float(flag) for name, flag in flags.items()}
+
+
+__all__ = ["evaluate", "wanted_metrics"]

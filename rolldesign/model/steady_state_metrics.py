@@ -1,0 +1,205 @@
+"""Registry family: the closed-form steady-state metrics of the linear model (theory sections 2-7).
+
+A new steady-state metric is one `_m` entry here, naming its equation in `geometry`, `handling`
+or `cornering` (with the equation number in that function's docstring).
+"""
+
+from __future__ import annotations
+
+from . import cornering, geometry, handling
+from .metric import GRADIENT, PER_G, Metric, _m
+
+ENTRIES: tuple[Metric, ...] = (
+    _m(
+        "roll_axis_height",
+        "m",
+        "mm",
+        "roll-axis height under the CG h_ra",
+        lambda v, d, V, a: geometry.roll_axis_height(v, d),
+    ),
+    _m("roll_arm", "m", "mm", "CG to roll axis h_s", lambda v, d, V, a: geometry.roll_arm(v, d)),
+    _m(
+        "roll_stiffness_total",
+        "N*m/rad",
+        "kN*m/rad",
+        "total roll stiffness K_phi",
+        lambda v, d, V, a: geometry.roll_stiffness_total(d),
+    ),
+    _m(
+        "roll_stiffness_split",
+        "",
+        "%",
+        "front share of roll stiffness",
+        lambda v, d, V, a: geometry.roll_stiffness_split(d),
+    ),
+    _m(
+        "effective_roll_stiffness",
+        "N*m/rad",
+        "kN*m/rad",
+        "K_phi - m_S g h_s (must be > 0)",
+        lambda v, d, V, a: geometry.effective_roll_stiffness(v, d),
+    ),
+    _m(
+        "roll_gradient",
+        GRADIENT,
+        "deg/g",
+        "roll angle per lateral acceleration",
+        lambda v, d, V, a: geometry.roll_gradient(v, d),
+    ),
+    _m(
+        "load_transfer_front",
+        PER_G,
+        "N/g",
+        "front load transfer per tyre, per a_y",
+        lambda v, d, V, a: geometry.load_transfer_front(v, d),
+    ),
+    _m(
+        "load_transfer_rear",
+        PER_G,
+        "N/g",
+        "rear load transfer per tyre, per a_y",
+        lambda v, d, V, a: geometry.load_transfer_rear(v, d),
+    ),
+    _m(
+        "load_transfer_distribution_front",
+        "",
+        "%",
+        "front share of lateral load transfer",
+        lambda v, d, V, a: geometry.load_transfer_distribution_front(v, d),
+    ),
+    _m(
+        "wheel_lift_lateral_acceleration_front",
+        "m/s**2",
+        "g",
+        "a_y at which the inner front tyre lifts",
+        lambda v, d, V, a: geometry.wheel_lift_lateral_acceleration_front(v, d),
+    ),
+    _m(
+        "wheel_lift_lateral_acceleration_rear",
+        "m/s**2",
+        "g",
+        "a_y at which the inner rear tyre lifts",
+        lambda v, d, V, a: geometry.wheel_lift_lateral_acceleration_rear(v, d),
+    ),
+    _m(
+        "stability_factor",
+        "s**2/m**2",
+        "s**2/m**2",
+        "stability factor A without roll",
+        lambda v, d, V, a: handling.stability_factor(v),
+    ),
+    _m(
+        "roll_stability_factor",
+        "s**2/m**2",
+        "s**2/m**2",
+        "roll contribution B",
+        lambda v, d, V, a: handling.roll_stability_factor(v, d),
+    ),
+    _m(
+        "equivalent_stability_factor",
+        "s**2/m**2",
+        "s**2/m**2",
+        "equivalent stability factor A' = A + B",
+        lambda v, d, V, a: handling.equivalent_stability_factor(v, d),
+    ),
+    _m(
+        "understeer_gradient",
+        GRADIENT,
+        "deg/g",
+        "understeer gradient A' l",
+        lambda v, d, V, a: handling.understeer_gradient(v, d),
+    ),
+    _m(
+        "characteristic_speed",
+        "m/s",
+        "km/h",
+        "characteristic speed sqrt(1/A') (understeer only)",
+        lambda v, d, V, a: handling.characteristic_speed(v, d),
+    ),
+    _m(
+        "critical_speed",
+        "m/s",
+        "km/h",
+        "critical speed sqrt(-1/A') (oversteer only)",
+        lambda v, d, V, a: handling.critical_speed(v, d),
+    ),
+    _m(
+        "yaw_rate_gain",
+        "1/s",
+        "1/s",
+        "steady yaw-rate gain r/delta",
+        lambda v, d, V, a: handling.yaw_rate_gain(v, d, V),
+    ),
+    _m(
+        "natural_frequency_squared",
+        "1/s**2",
+        "1/s**2",
+        "P'^2 of the equivalent 2-DOF model",
+        lambda v, d, V, a: handling.natural_frequency_squared(v, d, V),
+    ),
+    _m(
+        "natural_frequency",
+        "rad/s",
+        "Hz",
+        "yaw natural frequency omega_n'",
+        lambda v, d, V, a: handling.natural_frequency(v, d, V),
+    ),
+    _m("damping_ratio", "", "", "yaw damping ratio zeta'", lambda v, d, V, a: handling.damping_ratio(v, d, V)),
+    _m("roll_angle", "rad", "deg", "steady roll angle at a_y", lambda v, d, V, a: geometry.roll_angle(v, d, a)),
+    _m(
+        "steer_angle",
+        "rad",
+        "deg",
+        "road-wheel steer angle at a_y",
+        lambda v, d, V, a: cornering.steer_angle(v, d, V, a),
+    ),
+    _m(
+        "front_slip_angle",
+        "rad",
+        "deg",
+        "front tyre slip angle at a_y",
+        lambda v, d, V, a: cornering.front_slip_angle(v, d, a),
+    ),
+    _m(
+        "rear_slip_angle",
+        "rad",
+        "deg",
+        "rear tyre slip angle at a_y",
+        lambda v, d, V, a: cornering.rear_slip_angle(v, d, a),
+    ),
+    _m(
+        "side_slip_angle",
+        "rad",
+        "deg",
+        "body side slip at the roll axis at a_y",
+        lambda v, d, V, a: cornering.side_slip_angle(v, d, V, a),
+    ),
+    _m(
+        "inner_wheel_load_front",
+        "N",
+        "N",
+        "inner front tyre load at a_y",
+        lambda v, d, V, a: cornering.inner_wheel_load_front(v, d, a),
+    ),
+    _m(
+        "inner_wheel_load_rear",
+        "N",
+        "N",
+        "inner rear tyre load at a_y",
+        lambda v, d, V, a: cornering.inner_wheel_load_rear(v, d, a),
+    ),
+    _m(
+        "wheel_lift_margin_front",
+        "",
+        "%",
+        "inner front tyre load / static load at a_y (0: lift)",
+        lambda v, d, V, a: cornering.wheel_lift_margin_front(v, d, a),
+    ),
+    _m(
+        "wheel_lift_margin_rear",
+        "",
+        "%",
+        "inner rear tyre load / static load at a_y (0: lift)",
+        lambda v, d, V, a: cornering.wheel_lift_margin_rear(v, d, a),
+    ),
+)

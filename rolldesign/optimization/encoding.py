@@ -1,0 +1,114 @@
+"""The study's numbers in the NLP's terms: the parameter vector, constraint bounds, scales and start
+(`numbers_of`), and a scaled decision vector decoded back into a car (`decode`).
+
+A `Problem` is built once per structure; everything here is recomputed per solve from the study's
+numbers (car, bounds, targets, operating points), in microseconds.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..model.compiled import tyre_kind, tyre_values
+from ..model.symbols import design_values, vehicle_values
+from ..params import Design, Vehicle
+from .problem import Problem, Structure
+from .reevaluation import DEFAULT_SPEED, baseline_read
+from .study import OperatingPoint, Study, baseline_value
+
+if TYPE_CHECKING:
+    from .result import Result
+
+
+def structure_of(study: Study) -> Structure:
+    """The solver-relevant structure of a study (two studies with equal structures share a solver)."""
+    return Structure(
+        kind=tyre_kind(study.vehicle),
+        variables=tuple(v.name for v in study.variables),
+        targets=tuple(t.metric for t in study.targets),
+        constraints=tuple(c.metric for c in study.constraints),
+        objective_metric=study.objective.metric,
+        objective_sense=study.objective.sense,
+    )
+
+
+def reads(study: Study) -> list[tuple[str, OperatingPoint]]:
+    items: list[tuple[str, OperatingPoint]] = [(t.metric, t.point) for t in study.targets]
+    items += [(c.metric, c.point) for c in study.constraints]
+    if study.objective.metric:
+        items.append((study.objective.metric, study.objective.point))
+    return items
+
+
+def scale_of(*candidates: float | None) -> float:
+    for value in candidates:
+        if value is not None and math.isfinite(value) and abs(value) > 1e-12:
+            return abs(value)
+    return 1.0
+
+
+@dataclass(frozen=True)
+class Numbers:
+    """The numeric side of a study: parameter vector and bounds for the built problem."""
+
+    p: list[float]
+    lbg: list[float]
+    ubg: list[float]
+    start: np.ndarray
+    baseline_reads: list[float]
+    target_scales: list[float]
+    constraint_scales: list[float]
+
+
+def numbers_of(study: Study, problem: Problem) -> Numbers:
+    vehicle, design = study.vehicle, study.design
+    items = reads(study)
+    baseline_reads = [baseline_read(vehicle, design, metric, point) for metric, point in items]
+    nt = len(study.targets)
+    lower = [v.lower for v in study.variables]
+    upper = [v.upper for v in study.variables]
+    base = [baseline_value(v.name, vehicle, design) for v in study.variables]
+    start = np.clip([(b - lo) / (up - lo) for b, lo, up in zip(base, lower, upper)], 0.0, 1.0)
+    c_scales = [scale_of(c.max, c.min, baseline_reads[nt + i]) for i, c in enumerate(study.constraints)]
+    t_scales = [scale_of(t.value, baseline_reads[i]) for i, t in enumerate(study.targets)]
+    p = problem.params.pack(
+        {
+            "vehicle": vehicle_values(vehicle),
+            "tyre": tyre_values(vehicle),
+            "baseline": design_values(design),
+            "lower": lower,
+            "upper": upper,
+            "start": start.tolist(),
+            "speed": [point.speed or DEFAULT_SPEED for _, point in items],
+            "lateral_acceleration": [point.lateral_acceleration or 0.0 for _, point in items],
+            "target_value": [t.value for t in study.targets],
+            "target_weight": [t.weight for t in study.targets],
+            "target_scale": t_scales,
+            "constraint_scale": c_scales,
+            "change_weight": [study.objective.change_weight],
+            "objective_weight": [study.objective.weight],
+            "objective_scale": [scale_of(baseline_reads[-1]) if study.objective.metric else 1.0],
+        }
+    )
+    guard_lower, guard_upper = problem.guard_bounds()
+    lbg = [(-math.inf if c.min is None else c.min / s) for c, s in zip(study.constraints, c_scales)] + guard_lower
+    ubg = [(math.inf if c.max is None else c.max / s) for c, s in zip(study.constraints, c_scales)] + guard_upper
+    return Numbers(p, lbg, ubg, start, baseline_reads, t_scales, c_scales)
+
+
+def decode(study: Study, problem: Problem, z: np.ndarray, numbers: Numbers) -> tuple[Vehicle, Design]:
+    """The car at a scaled decision vector (the study's vehicle with its varied fields, e.g. its tyres kept)."""
+    vehicle_vec, design_vec = problem.car(z, numbers.p)
+    vehicle = study.vehicle.replace(**dict(zip(Vehicle.field_names(), np.asarray(vehicle_vec).ravel().tolist())))
+    design = Design(**dict(zip(Design.field_names(), np.asarray(design_vec).ravel().tolist())))
+    return vehicle, design
+
+
+def scaled(study: Study, result: Result) -> np.ndarray:
+    """A result's variable values as the scaled decision vector of ``study``."""
+    z = [(result.variable_value(v.name) - v.lower) / v.scale for v in study.variables]
+    return np.clip(z, 0.0, 1.0)

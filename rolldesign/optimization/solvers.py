@@ -1,0 +1,96 @@
+"""One call of an NLP solver (IPOPT or CasADi's SQP method) on a built `Problem`, as a `Solve`
+record: the scaled design, objective, multipliers, status and time."""
+
+from __future__ import annotations
+
+import time
+from contextlib import nullcontext
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..interrupts import deferred_interrupt
+from ..output import silenced_output
+from .encoding import Numbers
+from .problem import Problem
+
+#: Scaled variables this close to a bound are put on it (interior-point iterates stay just inside).
+BOUND_SNAP = 1e-7
+
+
+@dataclass
+class Solve:
+    z: np.ndarray
+    objective: float
+    lam_g: np.ndarray
+    lam_p: np.ndarray
+    lam_x: np.ndarray
+    status: str
+    converged: bool
+    iterations: int
+    time: float
+    #: Which solver found ``z``: "ipopt", "sqpmethod", or "ipopt after sqpmethod (<its status>)".
+    solver: str = "ipopt"
+
+
+def snap(z: np.ndarray) -> np.ndarray:
+    """Put scaled variables within `BOUND_SNAP` of a bound on it (IPOPT stays ~1e-9 inside bounds)."""
+    return np.where(z < BOUND_SNAP, 0.0, np.where(z > 1 - BOUND_SNAP, 1.0, z))
+
+
+#: The NLP solvers `optimize` offers: IPOPT, and SQP with IPOPT as its fallback.
+METHODS = ("ipopt", "sqp")
+
+
+def fallback(sqp: Solve, ipopt: Solve) -> Solve:
+    """IPOPT's solve after a failed SQP attempt; the status, iterations and time record both."""
+    ipopt.solver = f"ipopt after sqpmethod ({sqp.status})"
+    ipopt.iterations += sqp.iterations
+    ipopt.time += sqp.time
+    return ipopt
+
+
+def call_solver(solver, quiet: bool = True, **arguments) -> tuple[dict, float]:
+    """One call of a built nlpsol: its outputs and wall time [s].
+
+    Ctrl-C is held during the call (CasADi would turn it into a failed solve). ``quiet`` discards what
+    the solver prints: qpOASES' messages, and CasADi's warning after a failed solve ("Failed to
+    calculate multipliers"); the Result reports the failure.
+    """
+    with deferred_interrupt(), silenced_output() if quiet else nullcontext():
+        tic = time.perf_counter()
+        out = solver(**arguments)
+        return out, time.perf_counter() - tic
+
+
+def run_ipopt(problem: Problem, numbers: Numbers, z0: np.ndarray, verbose: bool) -> Solve:
+    solver = problem.verbose_solver if verbose else problem.solver
+    return _solve_of(solver, *call_solver(solver, not verbose, **_arguments(numbers, z0)))
+
+
+def run_sqp(problem: Problem, numbers: Numbers, z0: np.ndarray) -> Solve:
+    """One solve with `Problem.sqp_solver`."""
+    solve = _solve_of(problem.sqp_solver, *call_solver(problem.sqp_solver, **_arguments(numbers, z0)))
+    solve.solver = "sqpmethod"
+    return solve
+
+
+def _arguments(numbers: Numbers, z0: np.ndarray) -> dict:
+    return {"x0": z0, "p": numbers.p, "lbx": 0.0, "ubx": 1.0, "lbg": numbers.lbg, "ubg": numbers.ubg}
+
+
+def _solve_of(solver, out: dict, elapsed: float) -> Solve:
+    stats = solver.stats()
+    z = np.asarray(out["x"]).ravel()
+    z = snap(z)
+    return Solve(
+        z,
+        float(out["f"]),
+        np.asarray(out["lam_g"]).ravel(),
+        np.asarray(out["lam_p"]).ravel(),
+        np.asarray(out["lam_x"]).ravel(),
+        stats["return_status"],
+        bool(stats["success"]),
+        int(stats["iter_count"]),
+        elapsed,
+    )
