@@ -40,8 +40,17 @@ def build(cls: type[T], table: Any, where: str) -> T:
 AXLES = ("front", "rear")
 
 
-def build_tyres(table: Any) -> TyreModel:
+def build_tyres(table: Any, base: TyreModel | None = None) -> TyreModel:
     """The `TyreModel` of a ``[tyre]`` table: common keys, overridden per axle by ``[tyre.front]``/``[tyre.rear]``.
+
+    Parameters
+    ----------
+    table
+        The parsed ``[tyre]`` table.
+    base
+        The tyres the table overrides (a study's ``[tyre]`` over its ``car = ...`` file's): a key of
+        ``table`` replaces that key on both axles, a key of ``[tyre.front]``/``[tyre.rear]`` on one.
+        None: the table must give every required key itself.
 
     Raises
     ------
@@ -60,9 +69,12 @@ def build_tyres(table: Any) -> TyreModel:
         if not isinstance(override, Mapping):
             raise InputError(f"[tyre.{axle}] must be a table of key = value pairs, got {override!r}")
         check_keys(override, names, f"[tyre.{axle}]")
-        merged = common | {
-            key: checked_value(Tyre, key, value, f"tyre.{axle}.{key}") for key, value in override.items()
-        }
+        inherited = {} if base is None else getattr(base, axle).to_dict()
+        merged = (
+            inherited
+            | common
+            | {key: checked_value(Tyre, key, value, f"tyre.{axle}.{key}") for key, value in override.items()}
+        )
         missing = [name for name in names if name not in merged and is_required(Tyre, name)]
         if missing:
             raise InputError(
@@ -145,30 +157,55 @@ def vehicle_and_design(data: Mapping[str, Any], source: str) -> tuple[Vehicle, D
         raise InputError(f"{source}: {exc}") from None
 
 
-def car_of(data: Mapping[str, Any], source: str, base: Path | None = None) -> tuple[Vehicle, Design]:
+def overridden(vehicle: Vehicle, design: Design, data: Mapping[str, Any]) -> tuple[Vehicle, Design]:
+    """``vehicle`` and ``design`` with the partial ``[vehicle]``, ``[tyre]`` and ``[design]`` tables of
+    ``data`` applied (each key checked: an unknown one is an `InputError` naming the nearest).
+
+    A ``[tyre]`` table overrides the car's tyres key by key (`build_tyres`); on a car without tyres it
+    must be complete, and makes the car load-sensitive.
+    """
+    changes: dict[str, dict[str, Any]] = {}
+    for name, cls in (("vehicle", Vehicle), ("design", Design)):
+        if name in data:
+            table = data[name]
+            if not isinstance(table, Mapping):
+                raise InputError(f"[{name}] must be a table of key = value pairs, got {table!r}")
+            check_keys(table, cls.field_names(), f"[{name}]")
+            changes[name] = dict(table)
+    if "tyre" in data:
+        changes.setdefault("vehicle", {})["tyre"] = build_tyres(data["tyre"], vehicle.tyre)
+    if "vehicle" in changes:
+        vehicle = vehicle.replace(**changes["vehicle"])
+    if "design" in changes:
+        design = design.replace(**changes["design"])
+    return vehicle, design
+
+
+def car_of(
+    data: Mapping[str, Any], source: str, base: Path | None = None, _within: tuple[Path, ...] = ()
+) -> tuple[Vehicle, Design]:
     """[vehicle] and [design] of a parsed file, or of the car file named by ``car = "..."``.
 
-    ``car`` is relative to ``base`` (the folder of the file that names it); a ``[design]`` table next
-    to it overrides part of that car's design, and ``[vehicle]`` must then be absent.
+    ``car`` is relative to ``base`` (the folder of the file that names it); ``[vehicle]``, ``[tyre]``
+    and ``[design]`` tables next to it override part of that car (`overridden`). The named file may
+    itself name a car (a variant of a variant); a file that names itself, directly or not, is an error.
     """
     if "car" not in data:
         return vehicle_and_design(data, source)
     if not isinstance(data["car"], str):
         raise InputError(f"{source}: car = {data['car']!r}: expected the path of a car file (a string)")
-    if "vehicle" in data:
-        raise InputError(f"{source}: give the vehicle either in [vehicle] or through car = ..., not both")
     car_path = Path(data["car"])
     if base is not None and not car_path.is_absolute():
         car_path = base / car_path
-    vehicle, design = vehicle_and_design(read_toml(car_path), str(car_path))
-    if "design" in data:
-        if not isinstance(data["design"], Mapping):
-            raise InputError(f"{source}: [design] must be a table of key = value pairs")
-        try:
-            design = build(Design, {**design.to_dict(), **data["design"]}, "design")
-        except InputError as exc:
-            raise InputError(f"{source}: {exc}") from None
-    return vehicle, design
+    car_data = read_toml(car_path)  # checks that car_path names a readable file
+    resolved = car_path.resolve()
+    if resolved in _within:
+        raise InputError(f"{source}: car = {data['car']!r}: names a file that names this one (a loop of car = ...)")
+    vehicle, design = car_of(car_data, str(car_path), car_path.parent, (*_within, resolved))
+    try:
+        return overridden(vehicle, design, data)
+    except InputError as exc:
+        raise InputError(f"{source}: {exc}") from None
 
 
 def load(path: str | Path) -> tuple[Vehicle, Design]:
@@ -178,8 +215,9 @@ def load(path: str | Path) -> tuple[Vehicle, Design]:
     ----------
     path
         A TOML file with tables ``[vehicle]`` and ``[design]`` whose keys are the field names of
-        `Vehicle` and `Design`, and optionally ``[tyre]`` (load-sensitive tyres, docs/tyres.md).
-        Values are SI numbers or unit strings (``"520 mm"``).
+        `Vehicle` and `Design`, and optionally ``[tyre]`` (load-sensitive tyres, docs/tyres.md); or
+        ``car = "other.toml"`` (relative to this file) with partial ``[vehicle]``, ``[tyre]`` and
+        ``[design]`` tables overriding that car. Values are SI numbers or unit strings (``"520 mm"``).
 
     Returns
     -------

@@ -247,7 +247,7 @@ STUDY_CASES = [
         STUDY + '[objective]\nminimize = "roll_gradient"\nmaximize = "roll_gradient"\n',
         r"\[objective\]: give minimize or maximize, not both",
     ),
-    ("car and vehicle", STUDY + "[vehicle]\nmass = 1\n", r"give the vehicle either in \[vehicle\] or through car"),
+    ("car and vehicle", STUDY + "[vehicle]\nmass = 1\n", r"vehicle.sprung_mass = 1350: expected at most vehicle.mass"),
     ("override", STUDY + '[design]\nroll_steer_rear = "x"\n', r"design\.roll_steer_rear = 'x': not a number with a u"),
 ]
 

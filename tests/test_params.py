@@ -136,8 +136,8 @@ def test_a_file_can_name_its_car_and_override_part_of_the_design(tmp_path):
     path.write_text("car = 3\n")
     with pytest.raises(rd.InputError, match="car = 3: expected the path of a car file"):
         rd.load(path)
-    path.write_text(f'car = "{SEDAN.as_posix()}"\n[vehicle]\nmass = 1\n')
-    with pytest.raises(rd.InputError, match=r"either in \[vehicle\] or through car"):
+    path.write_text(f'car = "{SEDAN.as_posix()}"\n[vehicle]\nmass = 1\n')  # checked like any vehicle
+    with pytest.raises(rd.InputError, match=r"vehicle.sprung_mass = 1350: expected at most vehicle.mass = 1"):
         rd.load(path)
     path.write_text(f'car = "{SEDAN.as_posix()}"\n[design]\nroll_steer_raer = 0.08\n')
     with pytest.raises(rd.InputError, match="did you mean 'roll_steer_rear'"):
