@@ -7,7 +7,7 @@ import pytest
 from conftest import SEDAN, SEDAN_TYRES
 
 import rolldesign as rd
-from rolldesign.optimize import load_study
+from rolldesign.optimization import load_study
 
 STUDY_TAIL = """
 [variables]
