@@ -54,7 +54,7 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
     )
     data = result.to_dict(timing=False)  # byte-identical output for the same study
     if folder is not None:
-        from .optimization.figures import design_change_figure
+        from .plots.optimum import design_change_figure
 
         write_json(folder / "result.json", data)
         save_figure(design_change_figure(study, result), folder / "design_change.png", dpi=120)

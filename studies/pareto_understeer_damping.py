@@ -16,8 +16,9 @@ from importlib.resources import files
 from pathlib import Path
 
 from rolldesign.optimization import Objective, load_study
-from rolldesign.optimization.pareto_front import pareto, pareto_figure
+from rolldesign.optimization.pareto_front import pareto
 from rolldesign.output import output_folder, save_figure, write_json
+from rolldesign.plots import pareto_figure
 from rolldesign.report import format_table
 from rolldesign.units import convert
 

@@ -174,12 +174,22 @@ def test_no_import_cycle_anywhere():
     assert _cycles(graph()) == []
 
 
+#: The one kind of upward edge: a result object's ``.figure()`` convenience method calls its figure
+#: function in plots/ by a function-level import (never at module level: see the test below).
+FIGURE_METHODS = {
+    ("analysis.diagram", "plots.handling"),  # HandlingDiagram.figure
+    ("analysis.local_sensitivity", "plots.elasticities"),  # Sensitivity.figure
+}
+
+
 def test_imports_go_down_the_layers():
     wrong = []
     for module, targets in graph().items():
         mine = layer_of(module)
         for target in targets:
             theirs = layer_of(target)
+            if (module, target) in FIGURE_METHODS:
+                continue
             if mine is not None and theirs is not None and theirs > mine:
                 wrong.append(f"{module} ({LAYERS[mine][0]}) imports {target} ({LAYERS[theirs][0]})")
     assert wrong == []
@@ -198,9 +208,37 @@ def test_explicit_layer_rules():
         if module.startswith(("plots", "report")):
             assert reaches(module, ("cli",)) == [], module
         if module.startswith(("analysis", "optimization")):
-            assert reaches(module, ("plots", "cli")) == [], module
+            assert [t for t in reaches(module, ("plots", "cli")) if (module, t) not in FIGURE_METHODS] == [], module
     equations = [m for m in edges if m.startswith("model.") and layer_of(m) == 2]
     assert {"model.geometry", "model.three_dof", "model.nonlinear", "model.guards"} <= set(equations)
+
+
+def test_the_analyses_and_the_optimiser_load_without_the_figures():
+    """The figure methods import plots/ when called, so the analyses and the optimiser (and the model)
+    load without matplotlib."""
+    code = (
+        "import sys, rolldesign.analysis.diagram, rolldesign.analysis.local_sensitivity, "
+        "rolldesign.analysis.parameter_sweep, rolldesign.analysis.transient, rolldesign.optimization.pareto_front\n"
+        "print(sorted(m for m in sys.modules if m.startswith(('matplotlib', 'rolldesign.plots', 'rolldesign.cli'))))"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == "[]"
+
+
+def test_every_figure_function_lives_in_plots():
+    outside = []
+    for name, path in modules().items():
+        if name.startswith("plots"):
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            # save_figure (output.py) writes any figure; .figure() methods delegate to plots/
+            if isinstance(node, ast.FunctionDef) and node.name.endswith("_figure") and node.name != "save_figure":
+                outside.append(f"{name}.{node.name}")
+            if isinstance(node, (ast.Import, ast.ImportFrom)) and "matplotlib" in ast.unparse(node):
+                if name != "output":  # save_figure closes the figure it wrote
+                    outside.append(f"{name}: {ast.unparse(node)}")
+    assert outside == []
 
 
 def test_modules_are_the_size_of_an_idea():

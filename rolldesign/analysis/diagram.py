@@ -124,39 +124,11 @@ class HandlingDiagram:
         return buffer.getvalue()
 
     def figure(self):
-        """A matplotlib figure of delta - l/R [deg] against a_y [g], with the linear line and the limit."""
-        from matplotlib.figure import Figure  # the object API: no pyplot state, no display needed
+        """A matplotlib figure of delta - l/R [deg] against a_y [g], with the linear line and the limit
+        (`rolldesign.plots.handling_diagram_figure`)."""
+        from ..plots.handling import handling_diagram_figure  # figures sit above the analyses
 
-        g = convert(1.0, "g", "m/s**2")
-        a_g = self.lateral_acceleration / g
-        fig = Figure(figsize=(7.0, 4.8), layout="constrained")
-        ax = fig.add_subplot()
-        label = "load-sensitive tyres" if self.kind == "load_sensitive" else "linear tyres"
-        ax.plot(a_g, np.degrees(self.values["understeer_angle"]), color="C0", lw=2, label=label)
-        span = np.array([min(0.0, a_g.min()), max(0.0, a_g.max())])
-        ax.plot(
-            span,
-            np.degrees(self.linear_understeer_gradient * span * g),
-            color="0.4",
-            ls="--",
-            lw=1,
-            label=f"linear model, A'l = {convert(self.linear_understeer_gradient, 'rad/(m/s**2)', 'deg/g'):.3g} deg/g",
-        )
-        if self.lateral_acceleration_limit is not None:
-            limit = self.lateral_acceleration_limit / g
-            saturates = (
-                "front saturates: limit understeer" if self.limit_axle == "front" else "rear saturates: limit oversteer"
-            )
-            ax.axvline(limit, color="C3", ls=":", lw=1.5, label=f"limit {limit:.3f} g ({saturates})")
-            if a_g.min() < 0:
-                ax.axvline(-limit, color="C3", ls=":", lw=1.5)
-        ax.axhline(0.0, color="0.8", lw=0.8, zorder=0)
-        ax.set_xlabel("lateral acceleration $a_y$ [g]")
-        ax.set_ylabel(r"steer beyond Ackermann $\delta - l/R$ [deg]")
-        ax.set_title(f"Steady-state handling diagram at V = {convert(self.speed, 'm/s', 'km/h'):.4g} km/h")
-        ax.grid(True, alpha=0.3)
-        ax.legend(loc="best", fontsize="small")
-        return fig
+        return handling_diagram_figure(self)
 
     def save(self, directory: str | Path, stem: str = "handling") -> list[Path]:
         """Write ``<stem>.png``, ``<stem>.csv`` and ``<stem>.json`` into ``directory`` (created), atomically.

@@ -86,27 +86,10 @@ class Sensitivity:
         return head + "\n" + format_table(rows, ("parameter", "elasticity", "derivative", "unit"))
 
     def figure(self, metrics: Sequence[str] | None = None, top: int = 10):
-        """Horizontal bars of the largest elasticities of each metric."""
-        import matplotlib
+        """Horizontal bars of the largest elasticities of each metric (`rolldesign.plots.sensitivity_figure`)."""
+        from ..plots.elasticities import sensitivity_figure  # figures sit above the analyses
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        metrics = list(metrics or self.metrics[:4])
-        fig, axes = plt.subplots(1, len(metrics), figsize=(5.5 * len(metrics), 0.42 * top + 1.6), squeeze=False)
-        for ax, metric in zip(axes[0], metrics):
-            rows = self.ranked(metric, top)
-            names = [r[0].split(".", 1)[1] for r in rows]
-            values = [r[2] if np.isfinite(r[2]) else 0.0 for r in rows]
-            ax.barh(range(len(rows)), values, color=["C3" if v < 0 else "C0" for v in values])
-            ax.set_yticks(range(len(rows)), names, fontsize=8)
-            ax.invert_yaxis()
-            ax.axvline(0, color="k", lw=0.8)
-            ax.set_xlabel("elasticity [% change of metric per % change of parameter]")
-            ax.set_title(metric, fontsize=10)
-        fig.suptitle(f"Sensitivities at {self.speed * 3.6:.0f} km/h, {self.lateral_acceleration / 9.80665:.2g} g")
-        fig.tight_layout()
-        return fig
+        return sensitivity_figure(self, metrics, top)
 
     def to_dict(self) -> dict:
         """{metric: {parameter: {"derivative": ..., "elasticity": ...}}} (SI, JSON-safe)."""

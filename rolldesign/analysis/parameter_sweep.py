@@ -19,7 +19,6 @@ from ..files import suggest
 from ..model.evaluation import evaluate
 from ..model.flags import FLAGS
 from ..model.guards import operating_point
-from ..model.registry import metric_info
 from ..params import Design, Vehicle, car_field_info
 from ..units import to_si
 
@@ -100,40 +99,3 @@ def sweep(
     names = [n for n in result if n not in FLAGS]
     stable = np.broadcast_to(result["roll_stable"], shape) > 0
     return Sweep(axes, {n: np.broadcast_to(result[n], shape) for n in names}, stable, speed, a_y)
-
-
-def carpet_figure(result: Sweep, metrics: Sequence[str]):
-    """Contour ("carpet") plots of metrics over a two-parameter sweep, in display units."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from ..report import display_value
-
-    if len(result.axes) != 2:
-        raise InputError(f"carpet_figure: needs a sweep over 2 parameters, got {len(result.axes)}")
-    (x_name, x), (y_name, y) = result.axes.items()
-    fig, axes = plt.subplots(1, len(metrics), figsize=(5.2 * len(metrics), 4.4), squeeze=False)
-    for ax, name in zip(axes[0], metrics):
-        info = metric_info(name)
-        z = display_value(result.metrics[name], info.unit, info.display)
-        xs, x_unit = _display_axis(x_name, x)
-        ys, y_unit = _display_axis(y_name, y)
-        filled = ax.contourf(xs, ys, z.T, levels=14, cmap="viridis")
-        lines = ax.contour(xs, ys, z.T, levels=7, colors="k", linewidths=0.6)
-        ax.clabel(lines, fontsize=7, fmt="%.3g")
-        fig.colorbar(filled, ax=ax, label=f"{name} [{info.display or '-'}]")
-        ax.set_xlabel(f"{x_name} [{x_unit}]")
-        ax.set_ylabel(f"{y_name} [{y_unit}]")
-        ax.set_title(info.description, fontsize=9)
-    fig.suptitle(f"at {result.speed * 3.6:.0f} km/h")
-    fig.tight_layout()
-    return fig
-
-
-def _display_axis(name: str, values: np.ndarray) -> tuple[np.ndarray, str]:
-    from ..report import display_value
-
-    info = car_field_info(name)
-    return display_value(values, info["unit"], info["display"]), info["display"]

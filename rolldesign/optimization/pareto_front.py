@@ -8,8 +8,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from ..model.registry import metric_info
-from .messages import at_label
 from .result import Result
 from .solve import optimize
 from .study import KNOWN_METRICS, Constraint, Objective, Study
@@ -111,33 +109,3 @@ def pareto(
         np.array([r.success for r in results]),
         tuple(results),
     )
-
-
-def pareto_figure(front: ParetoFront):
-    """The front in display units, each point coloured by success."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from ..report import display_value
-
-    a, b = metric_info(front.first_objective.metric), metric_info(front.second_objective.metric)
-    x = display_value(front.first, a.unit, a.display)
-    y = display_value(front.second, b.unit, b.display)
-    fig, ax = plt.subplots(figsize=(6.4, 4.8))
-    ax.plot(x, y, "-", color="0.6", zorder=1)
-    ax.scatter(x[front.success], y[front.success], color="C0", zorder=2, label="Pareto-optimal design")
-    if (~front.success).any():
-        ax.scatter(x[~front.success], y[~front.success], color="C3", marker="x", zorder=2, label="not solved")
-
-    def label(obj, info):
-        return f"{obj.metric} [{info.display or '-'}]{at_label(obj.point)} ({obj.sense[:3]}.)"
-
-    ax.set_xlabel(label(front.first_objective, a))
-    ax.set_ylabel(label(front.second_objective, b))
-    ax.grid(alpha=0.3)
-    ax.legend()
-    ax.set_title("Pareto front (epsilon-constraint)")
-    fig.tight_layout()
-    return fig

@@ -9,16 +9,13 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from ..analysis import transient  # noqa: E402
-from ..errors import TransientError  # noqa: E402
+from ..analysis import transient
+from ..errors import TransientError
 from ..output import save_figure
-from ..params import Design, Vehicle  # noqa: E402
+from ..params import Design, Vehicle
+from .style import GRID, axis_label, figure, figure_legend, kmh, outside_legend
 
 G = 9.80665
 DEG = math.pi / 180
@@ -28,48 +25,49 @@ _MODELS = (("3dof", "3-DOF (with roll dynamics)", "-"), ("2dof", "equivalent 2-D
 def step_figure(vehicle: Vehicle, design: Design, speed: float, duration: float = 3.0):
     """Yaw rate [deg/s per deg], lateral acceleration [g per deg], roll angle [deg per deg] after a step."""
     t = np.linspace(0.0, duration, 601)
-    fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
-    scales = (("yaw_rate", 1.0, "yaw rate [deg/s per deg]"), ("lateral_acceleration", DEG / G, "a_y [g per deg]"))
-    scales += (("roll_angle", 1.0, "roll angle [deg per deg]"),)
+    fig, axes = figure(3, 1, (7, 8.4), sharex=True)
+    scales = (
+        ("yaw_rate", 1.0, axis_label("yaw rate", "deg/s per deg")),
+        ("lateral_acceleration", DEG / G, axis_label("$a_y$", "g per deg")),
+        ("roll_angle", 1.0, axis_label("roll angle", "deg per deg")),
+    )
     for model, label, style in _MODELS:
         r = transient.step_response(vehicle, design, speed, t, model)
         for ax, (name, scale, ylabel) in zip(axes, scales):
             ax.plot(t, r.outputs[name] * scale, style, label=label)
             ax.set_ylabel(ylabel)
     for ax in axes:
-        ax.grid(True, alpha=0.3)
-    axes[0].legend()
-    axes[-1].set_xlabel("time [s]")
-    fig.suptitle(f"Step steer (per deg road-wheel angle) at {speed * 3.6:.0f} km/h")
-    fig.tight_layout()
+        ax.grid(True, **GRID)
+    figure_legend(fig, axes[0])
+    axes[-1].set_xlabel(axis_label("time", "s"))
+    fig.suptitle(f"Step steer (per deg road-wheel angle) at {kmh(speed)}: 3-DOF vs equivalent 2-DOF")
     return fig
 
 
 def bode_figure(vehicle: Vehicle, design: Design, speed: float):
     """Gain and phase of yaw rate, lateral acceleration and roll angle per steer over 0.05-10 Hz."""
     f = np.geomspace(0.05, 10.0, 400)
-    fig, axes = plt.subplots(2, 3, figsize=(12, 6), sharex=True)
+    fig, axes = figure(2, 3, (12, 6.4), sharex=True)
     columns = (
-        ("yaw_rate", 1.0, "yaw rate [deg/s per deg]"),
-        ("lateral_acceleration", DEG / G, "a_y [g per deg]"),
-        ("roll_angle", 1.0, "roll angle [deg per deg]"),
+        ("yaw_rate", 1.0, "yaw rate", "deg/s per deg"),
+        ("lateral_acceleration", DEG / G, "$a_y$", "g per deg"),
+        ("roll_angle", 1.0, "roll angle", "deg per deg"),
     )
     for model, label, style in _MODELS:
         r = transient.frequency_response(vehicle, design, speed, f, model)
-        for col, (name, scale, ylabel) in enumerate(columns):
+        for col, (name, scale, quantity, unit) in enumerate(columns):
             g = r.outputs[name]
             axes[0, col].loglog(f, np.abs(g) * scale, style, label=label)
             axes[1, col].semilogx(f, np.degrees(np.unwrap(np.angle(g))), style, label=label)
-            axes[0, col].set_title(ylabel)
+            axes[0, col].set_title(f"{quantity} per steer")
+            axes[0, col].set_ylabel(axis_label("gain", unit))
     for col in range(3):
-        axes[0, col].set_ylabel("gain")
-        axes[1, col].set_ylabel("phase [deg]")
-        axes[1, col].set_xlabel("frequency [Hz]")
+        axes[1, col].set_ylabel(axis_label("phase", "deg"))
+        axes[1, col].set_xlabel(axis_label("frequency", "Hz"))
         for row in range(2):
-            axes[row, col].grid(True, which="both", alpha=0.3)
-    axes[0, 0].legend(fontsize=8)
-    fig.suptitle(f"Frequency response per steer at {speed * 3.6:.0f} km/h")
-    fig.tight_layout()
+            axes[row, col].grid(True, which="both", **GRID)
+    figure_legend(fig, axes[0, 0])
+    fig.suptitle(f"Frequency response per steer at {kmh(speed)}: 3-DOF vs equivalent 2-DOF")
     return fig
 
 
@@ -97,13 +95,13 @@ def root_locus_figure(vehicle: Vehicle, design: Design, max_speed_kmh: float = 2
     m, skipped = over_speed or modes_over_speed(vehicle, design, max_speed_kmh)
     locus = transient.locus_of(vehicle, design, m)
     speeds = locus.speeds
-    fig, ax = plt.subplots(figsize=(7, 6))
-    kmh = speeds * 3.6
+    fig, ax = figure(size=(8.4, 6))
+    speeds_kmh = speeds * 3.6
     for data, label, marker in ((locus.yaw, "3-DOF yaw", "o"), (locus.roll, "3-DOF roll", "s")):
         sc = ax.scatter(
             data.real.ravel(),
             data.imag.ravel() / (2 * math.pi),
-            c=np.repeat(kmh, 2),
+            c=np.repeat(speeds_kmh, 2),
             s=12,
             marker=marker,
             cmap="viridis",
@@ -118,17 +116,16 @@ def root_locus_figure(vehicle: Vehicle, design: Design, max_speed_kmh: float = 2
         linewidths=0.6,
         label="equivalent 2-DOF",
     )
-    fig.colorbar(sc, ax=ax, label="speed [km/h]")
+    fig.colorbar(sc, ax=ax, label=axis_label("speed", "km/h"))
     ax.axvline(0.0, color="k", lw=0.8)
-    ax.set_xlabel("real part [1/s]")
-    ax.set_ylabel("imaginary part [Hz]")
-    title = f"Root locus, 5-{max_speed_kmh:.0f} km/h"
+    ax.set_xlabel(axis_label("real part", "1/s"))
+    ax.set_ylabel(axis_label("imaginary part", "Hz"))
+    title = f"Root locus, 5-{max_speed_kmh:.0f} km/h: 3-DOF modes vs equivalent 2-DOF"
     if skipped:
         title += f" ({len(skipped)} speeds without converged modes left out)"
-    ax.set_title(title)
-    ax.grid(True, alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, **GRID)
+    outside_legend(ax)
     return fig
 
 
@@ -138,24 +135,23 @@ def modes_over_speed_figure(vehicle: Vehicle, design: Design, max_speed_kmh: flo
     ``over_speed``: the `modes_over_speed` result, if already computed.
     """
     m, _ = over_speed or modes_over_speed(vehicle, design, max_speed_kmh)
-    kmh = np.array([x.speed for x in m]) * 3.6
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
+    speeds_kmh = np.array([x.speed for x in m]) * 3.6
+    fig, (top, bottom) = figure(2, 1, (7, 7.4), sharex=True)
     rows = (
         ("3-DOF yaw", [x.yaw_natural_frequency for x in m], [x.yaw_damping_ratio for x in m], "-"),
         ("3-DOF roll", [x.roll_natural_frequency for x in m], [x.roll_damping_ratio for x in m], "-."),
         ("equivalent 2-DOF yaw", [x.two_dof_natural_frequency for x in m], [x.two_dof_damping_ratio for x in m], "--"),
     )
     for label, wn, zeta, style in rows:
-        top.plot(kmh, np.array(wn) / (2 * math.pi), style, label=label)
-        bottom.plot(kmh, zeta, style, label=label)
-    top.set_ylabel("natural frequency [Hz]")
-    bottom.set_ylabel("damping ratio [-]")
-    bottom.set_xlabel("speed [km/h]")
+        top.plot(speeds_kmh, np.array(wn) / (2 * math.pi), style, label=label)
+        bottom.plot(speeds_kmh, zeta, style, label=label)
+    top.set_ylabel(axis_label("natural frequency", "Hz"))
+    bottom.set_ylabel(axis_label("damping ratio", ""))
+    bottom.set_xlabel(axis_label("speed", "km/h"))
     for ax in (top, bottom):
-        ax.grid(True, alpha=0.3)
-    top.legend()
+        ax.grid(True, **GRID)
+    figure_legend(fig, top)
     fig.suptitle("Modes over speed: 3-DOF vs equivalent 2-DOF")
-    fig.tight_layout()
     return fig
 
 

@@ -1,21 +1,18 @@
-"""Figures of an optimisation result: where each variable sits in its bounds, before and after."""
+"""The design change of an optimisation: where each variable sits in its bounds, and each target and
+constraint relative to what was asked, baseline vs optimum."""
 
 from __future__ import annotations
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-from ..report import display_value  # noqa: E402
-from .result import Result  # noqa: E402
-from .study import Study, variable_units  # noqa: E402
+from ..optimization.result import Result
+from ..optimization.study import Study, variable_units
+from ..report import display_value
+from .style import GRID, figure, figure_legend
 
 
 def design_change_figure(study: Study, result: Result):
     """Left: each variable's position in [lower, upper], baseline vs optimum.
     Right: each target and constraint, baseline vs optimum, relative to the requested value/bound."""
-    fig, (left, right) = plt.subplots(1, 2, figsize=(12, 0.5 * max(len(study.variables), 4) + 1.8))
+    fig, (left, right) = figure(1, 2, (12, 0.5 * max(len(study.variables), 4) + 2.2))
     names = [v.name for v in study.variables]
     for row, variable in enumerate(study.variables):
         unit, display, _ = variable_units(variable.name)
@@ -29,10 +26,10 @@ def design_change_figure(study: Study, result: Result):
         names[row] = f"{variable.name}\n[{low:.3g}, {high:.3g}] {display}"
     left.set_yticks(range(len(names)), names, fontsize=8)
     left.set_xlim(-0.05, 1.05)
-    left.set_xlabel("position within bounds (0 = lower, 1 = upper)")
-    left.set_title("Design variables")
+    left.set_xlabel("position within bounds [-] (0 = lower, 1 = upper)")
+    left.set_title("Design variables: baseline vs optimum")
     left.invert_yaxis()
-    left.legend(loc="lower right", fontsize=8)
+    left.grid(True, axis="x", **GRID)
 
     labels, before, after = [], [], []
     for t in result.targets:
@@ -54,11 +51,11 @@ def design_change_figure(study: Study, result: Result):
     right.set_yticks(list(rows), labels, fontsize=8)
     right.yaxis.tick_right()
     right.invert_yaxis()
-    right.set_xlabel("target: relative error; constraint: relative excess (<= 0 holds)")
-    right.set_title("Targets and constraints" + ("" if result.success else "  (NOT SOLVED)"))
-    right.legend(loc="lower right", fontsize=8)
+    right.set_xlabel("target: relative error [-]; constraint: relative excess [-] (<= 0 holds)")
+    right.set_title("Requirements: baseline vs optimum" + ("" if result.success else "  (NOT SOLVED)"))
+    right.grid(True, axis="x", **GRID)
+    figure_legend(fig, left)
     fig.suptitle(f"{study.name}: {'solved' if result.success else result.status}")
-    fig.tight_layout()
     return fig
 
 

@@ -1,0 +1,53 @@
+"""Carpet plots: contours of metrics over a two-parameter sweep, in display units."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..errors import InputError
+from ..model.registry import metric_info
+from ..params import car_field_info
+from ..report import display_value
+from .style import axis_label, figure, kmh, metric_label, metric_values
+
+if TYPE_CHECKING:
+    from ..analysis.parameter_sweep import Sweep
+
+
+def carpet_figure(result: Sweep, metrics: Sequence[str] | str):
+    """Contour ("carpet") plots of metrics over a two-parameter `Sweep`, one panel per metric.
+
+    Raises
+    ------
+    InputError
+        A sweep over other than two parameters.
+    """
+    metrics = [metrics] if isinstance(metrics, str) else list(metrics)
+    if len(result.axes) != 2:
+        raise InputError(f"carpet_figure: needs a sweep over 2 parameters, got {len(result.axes)}")
+    (x_name, x), (y_name, y) = result.axes.items()
+    fig, axes = figure(1, len(metrics), (5.4 * len(metrics), 4.6), squeeze=False)
+    xs, x_unit = _display_axis(x_name, x)
+    ys, y_unit = _display_axis(y_name, y)
+    for ax, name in zip(axes[0], metrics):
+        z = metric_values(name, result.metrics[name])
+        filled = ax.contourf(xs, ys, z.T, levels=14, cmap="viridis")
+        lines = ax.contour(xs, ys, z.T, levels=7, colors="k", linewidths=0.6)
+        ax.clabel(lines, fontsize=7, fmt="%.3g")
+        fig.colorbar(filled, ax=ax, label=metric_label(name))
+        ax.set_xlabel(axis_label(x_name, x_unit))
+        ax.set_ylabel(axis_label(y_name, y_unit))
+        ax.set_title(f"{metric_info(name).description}", fontsize=9)
+    fig.suptitle(f"{', '.join(metrics)} over {x_name} and {y_name}, at {kmh(result.speed)}")
+    return fig
+
+
+def _display_axis(name: str, values: np.ndarray) -> tuple[np.ndarray, str]:
+    info = car_field_info(name)
+    return display_value(values, info["unit"], info["display"]), info["display"]
+
+
+__all__ = ["carpet_figure"]

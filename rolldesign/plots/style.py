@@ -1,0 +1,61 @@
+"""One style for every figure of rolldesign: axis labels, legends, titles, layout.
+
+- an axis is labelled with its quantity and display unit, ``"roll angle [deg]"`` (`axis_label`,
+  `metric_label` for a registry metric: its name and `Metric.display` unit);
+- a legend sits outside the axes, to their right (`outside_legend`), so it never covers data;
+- a title says what is compared (``"Step steer at 100 km/h: 3-DOF vs equivalent 2-DOF"``);
+- figures use matplotlib's constrained layout (room for outside legends and colour bars) and the
+  non-interactive Agg backend (the library never opens a window; `output.save_figure` writes them).
+"""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from ..model.registry import metric_info  # noqa: E402
+from ..report import display_value  # noqa: E402
+
+#: Grid lines: light, behind the data.
+GRID = {"alpha": 0.3}
+
+
+def axis_label(quantity: str, unit: str | None) -> str:
+    """``"quantity [unit]"``; ``[-]`` for a dimensionless quantity (unit ``""`` or None)."""
+    return f"{quantity} [{unit or '-'}]"
+
+
+def metric_label(name: str) -> str:
+    """Axis label of a registry metric: its name and display unit."""
+    return axis_label(name, metric_info(name).display)
+
+
+def metric_values(name: str, values):
+    """A metric's SI values in its display unit."""
+    info = metric_info(name)
+    return display_value(values, info.unit, info.display)
+
+
+def figure(rows: int = 1, columns: int = 1, size: tuple[float, float] = (7.0, 4.8), **kwargs):
+    """A new pyplot figure and axes with constrained layout (``plt.subplots`` otherwise)."""
+    return plt.subplots(rows, columns, figsize=size, layout="constrained", **kwargs)
+
+
+def outside_legend(ax, **kwargs) -> None:
+    """The legend of ``ax`` to the right of its axes (it never covers data); nothing without labels."""
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize="small", **kwargs)
+
+
+def figure_legend(fig, ax, **kwargs) -> None:
+    """One legend for a figure of several axes, from the labels of ``ax``, below the axes."""
+    handles, labels = ax.get_legend_handles_labels()
+    if handles:
+        fig.legend(handles, labels, loc="outside lower center", ncols=min(len(labels), 3), fontsize="small", **kwargs)
+
+
+def kmh(speed: float) -> str:
+    """A speed [m/s] as shown in titles: ``"100 km/h"``."""
+    return f"{speed * 3.6:.0f} km/h"
