@@ -1,4 +1,4 @@
-"""Reading cars and designs from TOML files (``[vehicle]`` and ``[design]`` tables)."""
+"""Reading cars and designs from TOML files (``[vehicle]``, ``[design]``, ``[tyre]`` and ``[suspension]`` tables)."""
 
 from __future__ import annotations
 
@@ -11,11 +11,15 @@ from typing import Any, TypeVar
 
 from .errors import InputError, suggest
 from .params import Design, Tyre, TyreModel, Vehicle, checked_value, is_required
+from .suspension import DERIVED, Suspension, suspension_from_table
 
 T = TypeVar("T", Vehicle, Design)
 
 #: Top-level tables a rolldesign file may hold; a study adds its own to this set.
-KNOWN_TABLES = {"car", "vehicle", "design", "tyre", "variables", "target", "constraint", "objective"}
+KNOWN_TABLES = {"car", "vehicle", "design", "tyre", "suspension", "variables", "target", "constraint", "objective"}
+
+#: Tolerance on ``sprung_mass`` against mass - unsprung masses (11.14) [kg]: rounding to the kilogram.
+SPRUNG_MASS_ROUNDING = 0.5
 
 
 def check_keys(table: Mapping[str, Any], valid: Iterable[str], where: str) -> None:
@@ -133,16 +137,80 @@ def read_toml(path: str | Path) -> dict[str, Any]:
 
 def vehicle_and_design(data: Mapping[str, Any], source: str) -> tuple[Vehicle, Design]:
     """The `Vehicle` and `Design` of a parsed file (both tables are required; ``[tyre]`` is optional)."""
+    vehicle, design, _ = car_parts(data, source)
+    return vehicle, design
+
+
+def car_parts(data: Mapping[str, Any], source: str) -> tuple[Vehicle, Design, Suspension | None]:
+    """`Vehicle`, `Design` and `Suspension` (None without ``[suspension]``) of a parsed file.
+
+    An axle's hardware (theory section 11) determines some of its roll parameters, which ``[design]``
+    may then not also give; the unsprung masses go into the vehicle and ``sprung_mass`` follows from
+    (11.14) (if it is also given it must agree to within `SPRUNG_MASS_ROUNDING`).
+    """
     for table in ("vehicle", "design"):
         if table not in data:
             raise InputError(f"{source}: missing table [{table}]")
     try:
-        vehicle = build(Vehicle, data["vehicle"], "vehicle")
+        suspension = suspension_from_table(data["suspension"]) if "suspension" in data else None
+        vehicle = build(Vehicle, _vehicle_table(data["vehicle"], suspension), "vehicle")
         if "tyre" in data:
             vehicle = vehicle.replace(tyre=build_tyres(data["tyre"]))
-        return vehicle, build(Design, data["design"], "design")
+        return vehicle, build(Design, _design_table(data["design"], suspension, vehicle), "design"), suspension
     except InputError as exc:
         raise InputError(f"{source}: {exc}") from None
+
+
+_UNSPRUNG = tuple(f"{name}_{axle}" for name in ("unsprung_mass", "unsprung_cg_height") for axle in AXLES)
+
+
+def _vehicle_table(table: Any, suspension: Suspension | None) -> Any:
+    """``[vehicle]`` with the unsprung masses of ``[suspension]`` and the sprung mass of (11.14)."""
+    if not isinstance(table, Mapping):
+        return table  # build() reports it
+    for key in _UNSPRUNG:
+        if key in table:
+            name, axle = key.rsplit("_", 1)
+            raise InputError(f"[vehicle]: {key} belongs in [suspension.{axle}] as {name}")
+    unsprung = suspension.vehicle_fields() if suspension is not None else {}
+    if not unsprung:
+        return table
+    if "mass" not in table:
+        return table  # build() reports the missing mass
+    mass = checked_value(Vehicle, "mass", table["mass"], "vehicle.mass")
+    sprung = mass - unsprung.get("unsprung_mass_front", 0.0) - unsprung.get("unsprung_mass_rear", 0.0)
+    if "sprung_mass" in table:
+        given = checked_value(Vehicle, "sprung_mass", table["sprung_mass"], "vehicle.sprung_mass")
+        if abs(given - sprung) > SPRUNG_MASS_ROUNDING:
+            raise InputError(
+                f"vehicle.sprung_mass = {given:g} kg: expected mass - unsprung masses = {sprung:g} kg "
+                "(theory 11.14), or leave it out"
+            )
+    return {**table, **unsprung, "sprung_mass": sprung}
+
+
+def _design_table(table: Any, suspension: Suspension | None, vehicle: Vehicle) -> Any:
+    """``[design]`` completed with the roll parameters the hardware determines (theory section 11)."""
+    if suspension is None or not isinstance(table, Mapping):
+        return table
+    derived = suspension.design_fields(vehicle)
+    for key in table:
+        if key in derived:
+            check_not_derived(key, suspension, "[design]")
+    return {**table, **{key: float(value) for key, value in derived.items()}}
+
+
+def check_not_derived(key: str, suspension: Suspension | None, where: str) -> None:
+    """Reject ``key`` of ``where`` when the car's hardware determines that roll parameter."""
+    if suspension is None:
+        return
+    name, axle = key.rsplit("_", 1)
+    hardware = suspension.axles().get(axle)
+    if hardware is not None and name in hardware.determines():
+        raise InputError(
+            f"{where}: {key} follows from the {DERIVED[name].replace('_', ' ')} of [suspension.{axle}]: "
+            "give it in one place"
+        )
 
 
 def car_of(data: Mapping[str, Any], source: str, base: Path | None = None) -> tuple[Vehicle, Design]:
@@ -151,24 +219,39 @@ def car_of(data: Mapping[str, Any], source: str, base: Path | None = None) -> tu
     ``car`` is relative to ``base`` (the folder of the file that names it); a ``[design]`` table next
     to it overrides part of that car's design, and ``[vehicle]`` must then be absent.
     """
+    vehicle, design, _ = car_and_suspension_of(data, source, base)
+    return vehicle, design
+
+
+def car_and_suspension_of(
+    data: Mapping[str, Any], source: str, base: Path | None = None
+) -> tuple[Vehicle, Design, Suspension | None]:
+    """`car_of` and the car's `Suspension` (None when its file has no ``[suspension]``).
+
+    A ``[design]`` next to ``car = ...`` may not override what the car's hardware determines.
+    """
     if "car" not in data:
-        return vehicle_and_design(data, source)
+        return car_parts(data, source)
     if not isinstance(data["car"], str):
         raise InputError(f"{source}: car = {data['car']!r}: expected the path of a car file (a string)")
-    if "vehicle" in data:
-        raise InputError(f"{source}: give the vehicle either in [vehicle] or through car = ..., not both")
+    for table in ("vehicle", "suspension"):
+        if table in data:
+            raise InputError(f"{source}: give the {table} either in [{table}] or through car = ..., not both")
     car_path = Path(data["car"])
     if base is not None and not car_path.is_absolute():
         car_path = base / car_path
-    vehicle, design = vehicle_and_design(read_toml(car_path), str(car_path))
+    vehicle, design, suspension = car_parts(read_toml(car_path), str(car_path))
     if "design" in data:
         if not isinstance(data["design"], Mapping):
             raise InputError(f"{source}: [design] must be a table of key = value pairs")
         try:
+            for key in data["design"]:
+                if isinstance(key, str) and key.endswith(AXLES):
+                    check_not_derived(key, suspension, "[design]")
             design = build(Design, {**design.to_dict(), **data["design"]}, "design")
         except InputError as exc:
             raise InputError(f"{source}: {exc}") from None
-    return vehicle, design
+    return vehicle, design, suspension
 
 
 def load(path: str | Path) -> tuple[Vehicle, Design]:
@@ -178,8 +261,9 @@ def load(path: str | Path) -> tuple[Vehicle, Design]:
     ----------
     path
         A TOML file with tables ``[vehicle]`` and ``[design]`` whose keys are the field names of
-        `Vehicle` and `Design`, and optionally ``[tyre]`` (load-sensitive tyres, docs/tyres.md).
-        Values are SI numbers or unit strings (``"520 mm"``).
+        `Vehicle` and `Design`, and optionally ``[tyre]`` (load-sensitive tyres, docs/tyres.md) and
+        ``[suspension.front]`` / ``[suspension.rear]`` (hardware, theory section 11), from which
+        some of ``[design]`` then follows. Values are SI numbers or unit strings (``"520 mm"``).
 
     Returns
     -------
@@ -188,7 +272,14 @@ def load(path: str | Path) -> tuple[Vehicle, Design]:
     Raises
     ------
     InputError
-        Missing file or table, unknown key (with the nearest valid key), wrong unit, impossible value.
+        Missing file or table, unknown key (with the nearest valid key), wrong unit, impossible value,
+        a roll parameter given both through hardware and in ``[design]``.
     """
+    vehicle, design, _ = load_with_suspension(path)
+    return vehicle, design
+
+
+def load_with_suspension(path: str | Path) -> tuple[Vehicle, Design, Suspension | None]:
+    """`load`, and the car's `rolldesign.suspension.Suspension` (None without ``[suspension]``)."""
     data = read_toml(path)  # checks that path is one
-    return car_of(data, str(path), Path(path).parent)
+    return car_and_suspension_of(data, str(path), Path(path).parent)

@@ -291,6 +291,18 @@ class Vehicle(_Validated):
         "rad/N", "rad/kN", "rear lateral-force compliance steer c_r", NON_NEGATIVE, default=0.0
     )
     gravity: float = _quantity("m/s**2", "m/s**2", "gravitational acceleration g", default=9.81)
+    unsprung_mass_front: float = _quantity(
+        "kg", "kg", "front axle's unsprung mass m_uf (both wheels; theory 11.12)", NON_NEGATIVE, default=0.0
+    )
+    unsprung_mass_rear: float = _quantity(
+        "kg", "kg", "rear axle's unsprung mass m_ur (both wheels; theory 11.13)", NON_NEGATIVE, default=0.0
+    )
+    unsprung_cg_height_front: float = _quantity(
+        "m", "mm", "front unsprung mass's CG height above ground h_uf", NON_NEGATIVE, default=0.0
+    )
+    unsprung_cg_height_rear: float = _quantity(
+        "m", "mm", "rear unsprung mass's CG height above ground h_ur", NON_NEGATIVE, default=0.0
+    )
     #: The load-sensitive tyres (``[tyre]`` table, docs/tyres.md); None = the linear tyre of K, K_c above.
     #: Not part of the numeric vehicle vector (`field_names`).
     tyre: TyreModel | None = None
@@ -303,6 +315,17 @@ class Vehicle(_Validated):
             index, at = _first(over)
             sprung, mass = (np.broadcast_to(x, over.shape)[index] for x in (self.sprung_mass, self.mass))
             raise InputError(f"vehicle.sprung_mass{at} = {sprung:g}: expected at most vehicle.mass{at} = {mass:g}")
+        # (11.14): m_S = m - m_uf - m_ur when the unsprung masses are all given; less is mass whose
+        # load transfer is not modelled (the sheet's case), more is impossible.
+        carried = self.sprung_mass + self.unsprung_mass_front + self.unsprung_mass_rear
+        over = np.asarray(carried > self.mass * (1 + 1e-9))
+        if over.any():
+            index, at = _first(over)
+            total, mass = (np.broadcast_to(x, over.shape)[index] for x in (carried, self.mass))
+            raise InputError(
+                f"vehicle.sprung_mass + unsprung_mass_front + unsprung_mass_rear{at} = {total:g}: "
+                f"expected at most vehicle.mass{at} = {mass:g}"
+            )
 
     @property
     def wheelbase(self) -> float:
