@@ -18,8 +18,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
-
 from .errors import InputError, suggest
 from .params import ANY, NON_NEGATIVE, POSITIVE, checked
 
@@ -140,12 +138,13 @@ def camber_rate_of_centre(centre: tuple[Expr, Expr, Expr], track: Expr, share: E
 def swing_arm_of_centre(centre: tuple[float, float, float], track: float) -> tuple[float, float]:
     """(L, h_ic) [m] of a homogeneous instant centre (11.9), for reports (floats).
 
-    Parallel arms (W = 0) give L = +-inf and h_ic = +-inf (0 for arms parallel to the ground).
+    Parallel arms (W = 0) give L = inf and h_ic = +-inf with the sign of the roll-centre height (0 for
+    arms parallel to the ground): the limit in which h_ic / L stays the arms' slope.
     """
     y, z, w = (float(x) for x in centre)
     if w == 0:
-        length = math.copysign(math.inf, -y)
-        return length, (math.copysign(math.inf, z * length) if z else 0.0)
+        height = roll_centre_height_of_centre((y, z, w), track)
+        return math.inf, (math.copysign(math.inf, height) if height else 0.0)
     return track / 2 - y / w, z / w
 
 
@@ -188,7 +187,11 @@ SPRING_PARTS = {
     "anti_roll_bar_motion_ratio": _Spec("dimensionless", "drop-link travel per wheel travel i_b"),
 }
 SWING_ARM = {
-    "swing_arm_length": _Spec("m", "contact point to front-view instant centre L, + inboard (inf: parallel arms)"),
+    "swing_arm_length": _Spec(
+        "m",
+        "contact point to front-view instant centre L, + inboard (inf: parallel arms)",
+        (lambda x: x != 0, "expected a length != 0 (+ inboard, - outboard, inf: parallel arms)"),
+    ),
     "instant_centre_height": _Spec("m", "front-view instant centre height above ground h_ic", ANY),
 }
 OTHER = {
@@ -240,11 +243,7 @@ class SwingArm:
         if isinstance(length, (int, float)) and not isinstance(length, bool) and math.isinf(length):
             _validate(self, {"instant_centre_height": SWING_ARM["instant_centre_height"]}, "swingarm")
             return
-        _validate(self, SWING_ARM | {"swing_arm_length": _Spec("m", "", ANY)}, "swingarm")
-        if np.any(np.asarray(self.swing_arm_length) == 0):
-            raise InputError(
-                "swingarm.swing_arm_length = 0: expected a length != 0 (the instant centre at the contact point)"
-            )
+        _validate(self, SWING_ARM, "swingarm")
 
     def roll_centre_height(self, track: Expr) -> Expr:
         """h of (11.6) [m] (0 for parallel arms)."""
