@@ -475,3 +475,24 @@ def test_a_study_may_not_override_what_the_hardware_determines(tmp_path):
     study.write_text(f'car = "{SEDAN_HARDWARE}"\n[suspension.front]\nwheel_rate = 1\n')
     with pytest.raises(rd.InputError, match=r"give the suspension either in \[suspension\] or through car"):
         rd.load(study)
+
+
+@pytest.mark.parametrize(
+    ("points", "message"),
+    [
+        (
+            "upper_inner = [0.4, 0.5]\nupper_outer = [0.6, 0.5]\nlower_inner = [0.2, 0.5]\nlower_outer = [0.7, 0.5]\n",
+            "the two arm lines are one line",
+        ),
+        (
+            "upper_inner = [0.4, 0.4]\nupper_outer = [0.6, 0.2]\nlower_inner = [0.2, 0.2]\nlower_outer = [0.5, 0.1]\n",
+            "the instant centre is at the tyre contact point",
+        ),
+    ],
+)
+def test_degenerate_hardpoints_are_one_line_errors(tmp_path, points, message):
+    # a 1.6 m track puts the contact point at y = 0.8: both arm lines of the second case pass through it
+    path = _write(tmp_path, "[suspension.front]\n" + points, "roll_stiffness_front = 6e4\n" + FULL_DESIGN_REAR)
+    path.write_text(path.read_text().replace('track_front = "1.55 m"', 'track_front = "1.6 m"'))
+    with pytest.raises(rd.InputError, match=rf"\[suspension.front\]: doublewishbone: {message}"):
+        rd.load(path)
