@@ -4,12 +4,15 @@ parameters its hardware implies."""
 
 from __future__ import annotations
 
+import json
 import math
 
 import casadi as ca
 import numpy as np
 import pytest
 from conftest import EXAMPLES, SEDAN
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from scipy.optimize import root
 
 import rolldesign as rd
@@ -496,3 +499,37 @@ def test_degenerate_hardpoints_are_one_line_errors(tmp_path, points, message):
     path.write_text(path.read_text().replace('track_front = "1.55 m"', 'track_front = "1.6 m"'))
     with pytest.raises(rd.InputError, match=rf"\[suspension.front\]: doublewishbone: {message}"):
         rd.load(path)
+
+
+_VALUES = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.integers(-(10**6), 10**6),
+    st.sampled_from(["40 kN/m", "0.3 m", "300 mm", "1 kg", "-2 m", "furlong", "", "0.02 rad/m", "inf m"]),
+    st.booleans(),
+    st.lists(st.one_of(st.floats(-2, 2), st.sampled_from(["0.4 m", "5 kg", "x"])), max_size=3),
+)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(table=st.dictionaries(st.sampled_from([*sus.KEYS, "wheel_rat", "front"]), _VALUES, max_size=6))
+def test_any_suspension_table_loads_or_is_a_one_line_input_error(tmp_path, table):
+    lines = "".join(f"{key} = {_toml(value)}\n" for key, value in table.items())
+    path = _write(tmp_path, "[suspension.front]\n" + lines)
+    try:
+        vehicle, design = rd.load(path)
+    except rd.InputError as exc:
+        assert "\n" not in str(exc)
+    else:
+        assert math.isfinite(design.roll_stiffness_front) and vehicle.sprung_mass <= vehicle.mass
+
+
+def _toml(value) -> str:
+    if isinstance(value, list):
+        return "[" + ", ".join(_toml(v) for v in value) + "]"
+    if not isinstance(value, float):
+        return json.dumps(value)
+    if math.isnan(value):
+        return "nan"
+    if math.isinf(value):
+        return "inf" if value > 0 else "-inf"
+    return repr(value)
