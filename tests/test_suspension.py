@@ -533,3 +533,21 @@ def _toml(value) -> str:
     if math.isinf(value):
         return "inf" if value > 0 else "-inf"
     return repr(value)
+
+
+def test_hardware_quantities_as_casadi_variables_give_the_roll_parameters_of_the_changed_hardware():
+    _, _, suspension = load_with_suspension(SEDAN_HARDWARE)
+    front = suspension.front
+    names = ("anti_roll_bar_wheel_rate", "upper_inner_z", "lower_inner_y", "bump_steer")
+    x = ca.SX.sym("x", len(names))
+    exprs = front.roll_parameters(1.55, dict(zip(names, ca.vertsplit(x))))
+    f = ca.Function("f", [x], [ca.vertcat(*exprs.values())])
+    new = (20e3, 0.45, 0.25, -0.01)
+    springs = sus.Springs(front.springs.wheel_rate, new[0], front.springs.tyre_vertical_stiffness)
+    g = front.geometry
+    geometry = sus.DoubleWishbone((0.40, new[1]), g.upper_outer, (new[2], g.lower_inner[1]), g.lower_outer)
+    changed = sus.AxleHardware(springs, geometry, new[3]).roll_parameters(1.55)
+    assert list(changed) == list(exprs)
+    assert np.asarray(f(new)).ravel() == pytest.approx(list(changed.values()), rel=1e-14)
+    with pytest.raises(rd.InputError, match=r"'top_mount_y' is not a quantity of this axle's hardware"):
+        front.roll_parameters(1.55, {"top_mount_y": 0.5})

@@ -9,9 +9,9 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
-from ..errors import InputError
+from ..errors import InputError, suggest
 from ..params import ANY, NON_NEGATIVE, POSITIVE, checked
 from .equations import (
     Expr,
@@ -97,24 +97,48 @@ class Springs:
     def __post_init__(self) -> None:
         _validate(self, SPRINGS, "springs")
 
+    def quantities(self) -> dict[str, float]:
+        """The scalar quantities by name (`SPRINGS` keys; the tyres' only when given)."""
+        return {name: getattr(self, name) for name in SPRINGS if getattr(self, name) is not None}
+
+    @staticmethod
+    def roll_stiffness_and_share(q: Mapping[str, Expr], track: Expr) -> tuple[Expr, Expr]:
+        """(K_phi, sigma) of (11.3-11.5) from the quantities ``q`` (floats or SX)."""
+        suspension = suspension_roll_stiffness(q["wheel_rate"], q["anti_roll_bar_wheel_rate"], track)
+        tyres = q.get("tyre_vertical_stiffness")
+        tyres = None if tyres is None else tyre_roll_stiffness(tyres, track)
+        return roll_stiffness(suspension, tyres), suspension_roll_share(suspension, tyres)
+
     def roll_share(self, track: Expr) -> Expr:
         """sigma of (11.5) [-]."""
-        return suspension_roll_share(*self._roll_stiffnesses(track))
+        return self.roll_stiffness_and_share(self.quantities(), track)[1]
 
     def roll_stiffness(self, track: Expr) -> Expr:
         """K_phi of (11.5) [N m/rad]."""
-        return roll_stiffness(*self._roll_stiffnesses(track))
+        return self.roll_stiffness_and_share(self.quantities(), track)[0]
 
-    def _roll_stiffnesses(self, track: Expr) -> tuple[Expr, Expr | None]:
-        tyres = self.tyre_vertical_stiffness
-        return (
-            suspension_roll_stiffness(self.wheel_rate, self.anti_roll_bar_wheel_rate, track),
-            None if tyres is None else tyre_roll_stiffness(tyres, track),
-        )
+
+class _Linkage:
+    """A front-view geometry: its scalar quantities and the roll centre and camber rate they give."""
+
+    def quantities(self) -> dict[str, float]:
+        raise NotImplementedError
+
+    def roll_centre_and_camber(self, q: Mapping[str, Expr], track: Expr, share: Expr = 1.0) -> tuple[Expr, Expr]:
+        """(h [m], dgamma/dphi [rad/rad]) from the quantities ``q`` (floats or SX) and the roll share sigma."""
+        raise NotImplementedError
+
+    def roll_centre_height(self, track: Expr) -> Expr:
+        """The roll-centre height h [m]."""
+        return self.roll_centre_and_camber(self.quantities(), track)[0]
+
+    def camber_rate(self, track: Expr, share: Expr = 1.0) -> Expr:
+        """The camber rate dgamma/dphi [rad/rad], + = with the roll."""
+        return self.roll_centre_and_camber(self.quantities(), track, share)[1]
 
 
 @dataclass(frozen=True)
-class SwingArm:
+class SwingArm(_Linkage):
     """Front-view swing arm: ``swing_arm_length`` L [m] (+ inboard; +-inf: parallel arms) and
     ``instant_centre_height`` h_ic [m] (11.6-11.7)."""
 
@@ -128,39 +152,47 @@ class SwingArm:
             return
         _validate(self, SWING_ARM, "swingarm")
 
-    def roll_centre_height(self, track: Expr) -> Expr:
-        """h of (11.6) [m] (0 for parallel arms)."""
-        return roll_centre_height(self.instant_centre_height, self.swing_arm_length, track)
+    def quantities(self) -> dict[str, float]:
+        """``swing_arm_length`` and ``instant_centre_height``."""
+        return {name: getattr(self, name) for name in SWING_ARM}
 
-    def camber_rate(self, track: Expr, share: Expr = 1.0) -> Expr:
-        """dgamma/dphi of (11.7) [rad/rad] (1 for parallel arms and rigid tyres)."""
-        return camber_rate(self.swing_arm_length, track, share)
+    def roll_centre_and_camber(self, q: Mapping[str, Expr], track: Expr, share: Expr = 1.0) -> tuple[Expr, Expr]:
+        """(11.6) and (11.7); L = inf gives (0, 1 - 0)."""
+        length = q["swing_arm_length"]
+        return roll_centre_height(q["instant_centre_height"], length, track), camber_rate(length, track, share)
 
     def swing_arm(self, track: float) -> tuple[float, float]:
         """(L, h_ic) [m]."""
         return self.swing_arm_length, self.instant_centre_height
 
 
-class _Hardpoints:
-    """Roll centre and camber rate of a linkage given by its homogeneous instant centre (11.10)."""
+class _Hardpoints(_Linkage):
+    """A linkage given by front-view points, through its homogeneous instant centre (11.8-11.10)."""
 
-    def centre(self) -> tuple[Expr, Expr, Expr]:
+    POINTS: tuple[str, ...] = ()
+
+    def quantities(self) -> dict[str, float]:
+        """``<point>_y`` and ``<point>_z`` of every hardpoint [m]."""
+        return {f"{name}_{axis}": getattr(self, name)[i] for name in self.POINTS for i, axis in enumerate("yz")}
+
+    def centre_of(self, q: Mapping[str, Expr]) -> tuple[Expr, Expr, Expr]:
+        """The homogeneous instant centre (Y, Z, W) from the quantities ``q``."""
         raise NotImplementedError
 
-    def roll_centre_height(self, track: Expr) -> Expr:
-        """h of (11.10) [m]."""
-        return roll_centre_height_of_centre(self._checked_centre(track), track)
+    def centre(self) -> tuple[Expr, Expr, Expr]:
+        """The homogeneous instant centre (Y, Z, W) of (11.8)."""
+        return self.centre_of(self.quantities())
 
-    def camber_rate(self, track: Expr, share: Expr = 1.0) -> Expr:
-        """dgamma/dphi of (11.10) [rad/rad]."""
-        return camber_rate_of_centre(self._checked_centre(track), track, share)
+    def roll_centre_and_camber(self, q: Mapping[str, Expr], track: Expr, share: Expr = 1.0) -> tuple[Expr, Expr]:
+        """(11.10)."""
+        centre = self._checked(self.centre_of(q), track)
+        return roll_centre_height_of_centre(centre, track), camber_rate_of_centre(centre, track, share)
 
     def swing_arm(self, track: float) -> tuple[float, float]:
-        """(L, h_ic) [m] of (11.9) (+-inf for parallel arms)."""
-        return swing_arm_of_centre(self._checked_centre(track), track)
+        """(L, h_ic) [m] of (11.9) (L = inf for parallel arms)."""
+        return swing_arm_of_centre(self._checked(self.centre(), track), track)
 
-    def _checked_centre(self, track: Expr) -> tuple[Expr, Expr, Expr]:
-        centre = self.centre()
+    def _checked(self, centre: tuple[Expr, Expr, Expr], track: Expr) -> tuple[Expr, Expr, Expr]:
         if all(isinstance(x, (int, float)) for x in (*centre, track)):
             name = type(self).__name__.lower()
             y, z, w = centre
@@ -174,6 +206,10 @@ class _Hardpoints:
                 )
         return centre
 
+    @staticmethod
+    def _points(q: Mapping[str, Expr], *names: str) -> list[tuple[Expr, Expr]]:
+        return [(q[f"{name}_y"], q[f"{name}_z"]) for name in names]
+
 
 @dataclass(frozen=True)
 class DoubleWishbone(_Hardpoints):
@@ -183,6 +219,8 @@ class DoubleWishbone(_Hardpoints):
     upper_outer: Point
     lower_inner: Point
     lower_outer: Point
+
+    POINTS: ClassVar[tuple[str, ...]] = DOUBLE_WISHBONE_POINTS
 
     def __post_init__(self) -> None:
         for name in DOUBLE_WISHBONE_POINTS:
@@ -195,9 +233,9 @@ class DoubleWishbone(_Hardpoints):
                     f"expected a point other than {arm}_inner (an arm of length 0)"
                 )
 
-    def centre(self) -> tuple[Expr, Expr, Expr]:
-        """The homogeneous instant centre (11.8)."""
-        return double_wishbone_centre(self.upper_inner, self.upper_outer, self.lower_inner, self.lower_outer)
+    def centre_of(self, q: Mapping[str, Expr]) -> tuple[Expr, Expr, Expr]:
+        """(11.8): where the two arm lines meet."""
+        return double_wishbone_centre(*self._points(q, *DOUBLE_WISHBONE_POINTS))
 
 
 @dataclass(frozen=True)
@@ -209,6 +247,8 @@ class MacPherson(_Hardpoints):
     lower_outer: Point
     strut_point: Point | None = None
 
+    POINTS: ClassVar[tuple[str, ...]] = MACPHERSON_POINTS
+
     def __post_init__(self) -> None:
         if self.strut_point is None:
             object.__setattr__(self, "strut_point", self.lower_outer)
@@ -219,9 +259,9 @@ class MacPherson(_Hardpoints):
         if self.strut_point == self.top_mount:
             raise InputError(f"macpherson.strut_point = {self.strut_point}: expected a point other than top_mount")
 
-    def centre(self) -> tuple[Expr, Expr, Expr]:
-        """The homogeneous instant centre (section 11.2)."""
-        return macpherson_centre(self.top_mount, self.strut_point, self.lower_inner, self.lower_outer)
+    def centre_of(self, q: Mapping[str, Expr]) -> tuple[Expr, Expr, Expr]:
+        """Section 11.2: the normal to the strut at the top mount meets the lower arm's line."""
+        return macpherson_centre(*self._points(q, *MACPHERSON_POINTS))
 
 
 Geometry = SwingArm | DoubleWishbone | MacPherson
@@ -272,20 +312,40 @@ class AxleHardware:
         given = {"springs": self.springs, "geometry": self.geometry, "bump_steer": self.bump_steer}
         return tuple(name for name, part in DERIVED.items() if given[part] is not None)
 
-    def roll_parameters(self, track: Expr) -> dict[str, Expr]:
+    def quantities(self) -> dict[str, float]:
+        """Every scalar hardware quantity that sets a roll parameter, by name (SI).
+
+        The names are the study variables of this axle (``wheel_rate``, ``swing_arm_length``,
+        ``upper_inner_z``, ``bump_steer``, ...); `roll_parameters` accepts replacements for them.
+        """
+        q: dict[str, float] = {}
+        for part in (self.springs, self.geometry):
+            if part is not None:
+                q.update(part.quantities())
+        if self.bump_steer is not None:
+            q["bump_steer"] = self.bump_steer
+        return q
+
+    def roll_parameters(self, track: Expr, values: Mapping[str, Expr] | None = None) -> dict[str, Expr]:
         """The axle's roll parameters that its hardware determines (keys of `DERIVED`), SI.
 
-        ``track`` is the axle's tread d [m].
+        ``track`` is the axle's tread d [m]; ``values`` replace some of `quantities` (floats, numpy
+        arrays or CasADi SX: the optimiser's variables).
         """
-        share = 1.0 if self.springs is None else self.springs.roll_share(track)
+        q = self.quantities()
+        unknown = set(values or ()) - set(q)
+        if unknown:
+            name = sorted(unknown)[0]
+            raise InputError(f"{name!r} is not a quantity of this axle's hardware{suggest(name, q)}")
+        q.update(values or {})
+        share: Expr = 1.0
         out: dict[str, Expr] = {}
         if self.springs is not None:
-            out["roll_stiffness"] = self.springs.roll_stiffness(track)
+            out["roll_stiffness"], share = Springs.roll_stiffness_and_share(q, track)
         if self.geometry is not None:
-            out["roll_centre_height"] = self.geometry.roll_centre_height(track)
-            out["camber_rate"] = self.geometry.camber_rate(track, share)
+            out["roll_centre_height"], out["camber_rate"] = self.geometry.roll_centre_and_camber(q, track, share)
         if self.bump_steer is not None:
-            out["roll_steer"] = roll_steer(self.bump_steer, track, share)
+            out["roll_steer"] = roll_steer(q["bump_steer"], track, share)
         return out
 
 
