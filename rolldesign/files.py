@@ -168,13 +168,13 @@ def _vehicle_table(table: Any, suspension: Suspension | None) -> Any:
     """``[vehicle]`` with the unsprung masses of ``[suspension]`` and the sprung mass of (11.14)."""
     if not isinstance(table, Mapping):
         return table  # build() reports it
-    for key in _UNSPRUNG:
-        if key in table:
-            name, axle = key.rsplit("_", 1)
-            raise InputError(f"[vehicle]: {key} belongs in [suspension.{axle}] as {name}")
     unsprung = suspension.vehicle_fields() if suspension is not None else {}
     if not unsprung:
         return table
+    for key in _UNSPRUNG:
+        if key in table and key in unsprung:
+            name, axle = key.rsplit("_", 1)
+            raise InputError(f"[vehicle]: {key} is also given as {name} in [suspension.{axle}]: give it in one place")
     if "mass" not in table:
         return table  # build() reports the missing mass
     mass = checked_value(Vehicle, "mass", table["mass"], "vehicle.mass")

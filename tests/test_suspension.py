@@ -458,9 +458,16 @@ def test_bad_suspension_tables_are_one_line_errors(tmp_path, suspension, design,
     assert "\n" not in str(info.value)
 
 
-def test_unsprung_masses_belong_in_the_suspension_tables(tmp_path):
-    with pytest.raises(rd.InputError, match=r"unsprung_mass_front belongs in \[suspension.front\] as unsprung_mass"):
-        rd.load(_write(tmp_path, vehicle_extra="unsprung_mass_front = 80\n"))
+def test_unsprung_masses_in_vehicle_or_in_suspension_but_not_both(tmp_path):
+    # [vehicle] takes the Vehicle fields (a to_dict() round trip); sprung_mass is then as given
+    extra = "unsprung_mass_front = 80\nunsprung_cg_height_front = 0.3\n"
+    vehicle, _ = rd.load(_write(tmp_path, vehicle_extra=extra))
+    assert (vehicle.unsprung_mass_front, vehicle.sprung_mass) == (80.0, 1350.0)
+    both = "[suspension.front]\nunsprung_mass = 80\nunsprung_cg_height = 0.3\n"
+    with pytest.raises(
+        rd.InputError, match=r"unsprung_mass_front is also given as unsprung_mass in \[suspension.front\]"
+    ):
+        rd.load(_write(tmp_path, both, vehicle_extra=extra))
 
 
 def test_sprung_mass_given_and_agreeing_is_accepted(tmp_path):
