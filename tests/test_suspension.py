@@ -558,3 +558,20 @@ def test_hardware_quantities_as_casadi_variables_give_the_roll_parameters_of_the
     assert np.asarray(f(new)).ravel() == pytest.approx(list(changed.values()), rel=1e-14)
     with pytest.raises(rd.InputError, match=r"'top_mount_y' is not a quantity of this axle's hardware"):
         front.roll_parameters(1.55, {"top_mount_y": 0.5})
+
+
+def test_changed_hardware_quantities_give_a_validated_copy():
+    _, _, suspension = load_with_suspension(SEDAN_HARDWARE)
+    names = suspension.variable_names()
+    assert "suspension.front.upper_inner_z" in names and "suspension.rear.top_mount_y" in names
+    assert "suspension.rear.strut_point_z" in names and "suspension.front.tyre_vertical_stiffness" in names
+    changed = suspension.with_quantities({"suspension.front.upper_inner_z": 0.45, "suspension.rear.wheel_rate": 3e4})
+    assert changed.front.geometry.upper_inner == (0.40, 0.45) and changed.rear.springs.wheel_rate == 3e4
+    assert changed.rear.geometry == suspension.rear.geometry and changed.front.unsprung_mass == 80.0
+    assert changed.value("suspension.rear.wheel_rate") == 3e4
+    with pytest.raises(rd.InputError, match=r"suspension.front.wheel_rate = -1 N/m|springs.wheel_rate = -1"):
+        suspension.with_quantities({"suspension.front.wheel_rate": -1.0})
+    with pytest.raises(rd.InputError, match="expected a hardware quantity named suspension.front"):
+        suspension.with_quantities({"front.wheel_rate": 1.0})
+    assert sus.quantity_info("lower_inner_z")[:2] == ("m", "mm")
+    assert sus.quantity_info("anti_roll_bar_wheel_rate")[:2] == ("N/m", "kN/m")

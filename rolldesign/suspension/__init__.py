@@ -24,6 +24,9 @@ from .hardware import (
     Springs,
     Suspension,
     SwingArm,
+    quantity_info,
+    split_variable_name,
+    variable_name,
 )
 from .tables import KEYS, axle_from_table, key_info, suspension_from_table
 
@@ -40,6 +43,9 @@ __all__ = [
     "Suspension",
     "SwingArm",
     "axle_from_table",
+    "quantity_info",
+    "split_variable_name",
+    "variable_name",
     "key_info",
     "suspension_from_table",
 ]

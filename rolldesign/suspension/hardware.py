@@ -85,6 +85,21 @@ OTHER = {
 DOUBLE_WISHBONE_POINTS = ("upper_inner", "upper_outer", "lower_inner", "lower_outer")
 MACPHERSON_POINTS = ("top_mount", "strut_point", "lower_inner", "lower_outer")
 
+#: Display units of the hardware quantities (SI unit -> unit shown in reports).
+DISPLAY = {"N/m": "kN/m", "m": "mm", "rad/m": "mrad/m", "kg": "kg"}
+
+
+def quantity_info(name: str) -> tuple[str, str, str, tuple]:
+    """(SI unit, display unit, description, admissible check) of a hardware quantity of `AxleHardware.quantities`."""
+    spec = (SPRINGS | SWING_ARM | OTHER).get(name)
+    if spec is not None:
+        return spec.unit, DISPLAY.get(spec.unit, spec.unit), spec.description, spec.check
+    point, _, axis = name.rpartition("_")
+    if point in (*DOUBLE_WISHBONE_POINTS, *MACPHERSON_POINTS) and axis in ("y", "z"):
+        where = "lateral position from the centreline" if axis == "y" else "height above ground"
+        return "m", "mm", f"{point.replace('_', ' ')} hardpoint, {where}", ANY
+    raise KeyError(name)
+
 
 @dataclass(frozen=True)
 class Springs:
@@ -326,6 +341,24 @@ class AxleHardware:
             q["bump_steer"] = self.bump_steer
         return q
 
+    def with_quantities(self, values: Mapping[str, float]) -> AxleHardware:
+        """A copy with some of `quantities` changed (floats, SI; validated again)."""
+        q = self.quantities()
+        unknown = set(values) - set(q)
+        if unknown:
+            name = sorted(unknown)[0]
+            raise InputError(f"{name!r} is not a quantity of this axle's hardware{suggest(name, q)}")
+        q.update(values)
+        springs, geometry = self.springs, self.geometry
+        if springs is not None:
+            springs = Springs(**{name: q[name] for name in springs.quantities()})
+        if isinstance(geometry, SwingArm):
+            geometry = SwingArm(**{name: q[name] for name in SWING_ARM})
+        elif geometry is not None:
+            geometry = type(geometry)(**{name: (q[f"{name}_y"], q[f"{name}_z"]) for name in geometry.POINTS})
+        bump_steer = q.get("bump_steer")
+        return AxleHardware(springs, geometry, bump_steer, self.unsprung_mass, self.unsprung_cg_height)
+
     def roll_parameters(self, track: Expr, values: Mapping[str, Expr] | None = None) -> dict[str, Expr]:
         """The axle's roll parameters that its hardware determines (keys of `DERIVED`), SI.
 
@@ -380,6 +413,31 @@ class Suspension:
             out.update({f"{name}_{axle}": value for name, value in parameters.items()})
         return out
 
+    def with_quantities(self, values: Mapping[str, float]) -> Suspension:
+        """A copy with some hardware quantities changed, by `variable_name` (``"suspension.front.wheel_rate"``)."""
+        changes: dict[str, dict[str, float]] = {}
+        for name, value in values.items():
+            axle, quantity = split_variable_name(name)
+            changes.setdefault(axle, {})[quantity] = value
+        return Suspension(
+            **{
+                axle: (hw.with_quantities(changes[axle]) if axle in changes else hw)
+                for axle, hw in self.axles().items()
+            }
+        )
+
+    def variable_names(self) -> tuple[str, ...]:
+        """Every hardware quantity of the car as a study variable name (`variable_name`)."""
+        return tuple(variable_name(axle, q) for axle, hw in self.axles().items() for q in hw.quantities())
+
+    def value(self, name: str) -> float:
+        """The value of a hardware quantity by its `variable_name` (SI)."""
+        axle, quantity = split_variable_name(name)
+        hardware = self.axles().get(axle)
+        if hardware is None or quantity not in hardware.quantities():
+            raise InputError(f"{name!r} is not a quantity of the car's hardware{suggest(name, self.variable_names())}")
+        return hardware.quantities()[quantity]
+
     def vehicle_fields(self) -> dict[str, float]:
         """`Vehicle` unsprung fields (``unsprung_mass_front``, ...) of the axles that give them."""
         out = {}
@@ -388,3 +446,28 @@ class Suspension:
                 out[f"unsprung_mass_{axle}"] = hardware.unsprung_mass
                 out[f"unsprung_cg_height_{axle}"] = hardware.unsprung_cg_height
         return out
+
+
+#: Prefix of a hardware quantity's study-variable name: ``suspension.<axle>.<quantity>``.
+VARIABLE_PREFIX = "suspension."
+
+
+def variable_name(axle: str, quantity: str) -> str:
+    """``"suspension.<axle>.<quantity>"``, the study-variable name of a hardware quantity."""
+    return f"{VARIABLE_PREFIX}{axle}.{quantity}"
+
+
+def split_variable_name(name: str) -> tuple[str, str]:
+    """(axle, quantity) of ``"suspension.<axle>.<quantity>"``.
+
+    Raises
+    ------
+    InputError
+        When ``name`` is not of that form with axle ``front`` or ``rear``.
+    """
+    parts = name.split(".") if isinstance(name, str) else []
+    if len(parts) != 3 or parts[0] != VARIABLE_PREFIX[:-1] or parts[1] not in AXLES:
+        raise InputError(
+            f"{name!r}: expected a hardware quantity named suspension.front.<name> or suspension.rear.<name>"
+        )
+    return parts[1], parts[2]
