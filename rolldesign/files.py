@@ -18,7 +18,7 @@ T = TypeVar("T", Vehicle, Design)
 #: Top-level tables a rolldesign file may hold; a study adds its own to this set.
 KNOWN_TABLES = {"car", "vehicle", "design", "tyre", "suspension", "variables", "target", "constraint", "objective"}
 
-#: Tolerance on ``sprung_mass`` against mass - unsprung masses (11.14) [kg]: rounding to the kilogram.
+#: Tolerance on ``sprung_mass`` against mass - unsprung masses (12.14) [kg]: rounding to the kilogram.
 SPRUNG_MASS_ROUNDING = 0.5
 
 
@@ -144,9 +144,9 @@ def vehicle_and_design(data: Mapping[str, Any], source: str) -> tuple[Vehicle, D
 def car_parts(data: Mapping[str, Any], source: str) -> tuple[Vehicle, Design, Suspension | None]:
     """`Vehicle`, `Design` and `Suspension` (None without ``[suspension]``) of a parsed file.
 
-    An axle's hardware (theory section 11) determines some of its roll parameters, which ``[design]``
+    An axle's hardware (theory section 12) determines some of its roll parameters, which ``[design]``
     may then not also give; the unsprung masses go into the vehicle and ``sprung_mass`` follows from
-    (11.14) (if it is also given it must agree to within `SPRUNG_MASS_ROUNDING`).
+    (12.14) (if it is also given it must agree to within `SPRUNG_MASS_ROUNDING`).
     """
     for table in ("vehicle", "design"):
         if table not in data:
@@ -165,7 +165,7 @@ _UNSPRUNG = tuple(f"{name}_{axle}" for name in ("unsprung_mass", "unsprung_cg_he
 
 
 def _vehicle_table(table: Any, suspension: Suspension | None) -> Any:
-    """``[vehicle]`` with the unsprung masses of ``[suspension]`` and the sprung mass of (11.14)."""
+    """``[vehicle]`` with the unsprung masses of ``[suspension]`` and the sprung mass of (12.14)."""
     if not isinstance(table, Mapping):
         return table  # build() reports it
     unsprung = suspension.vehicle_fields() if suspension is not None else {}
@@ -184,13 +184,13 @@ def _vehicle_table(table: Any, suspension: Suspension | None) -> Any:
         if abs(given - sprung) > SPRUNG_MASS_ROUNDING:
             raise InputError(
                 f"vehicle.sprung_mass = {given:g} kg: expected mass - unsprung masses = {sprung:g} kg "
-                "(theory 11.14), or leave it out"
+                "(theory 12.14), or leave it out"
             )
     return {**table, **unsprung, "sprung_mass": sprung}
 
 
 def _design_table(table: Any, suspension: Suspension | None, vehicle: Vehicle) -> Any:
-    """``[design]`` completed with the roll parameters the hardware determines (theory section 11)."""
+    """``[design]`` completed with the roll parameters the hardware determines (theory section 12)."""
     if suspension is None or not isinstance(table, Mapping):
         return table
     derived = suspension.design_fields(vehicle)
@@ -262,7 +262,7 @@ def load(path: str | Path) -> tuple[Vehicle, Design]:
     path
         A TOML file with tables ``[vehicle]`` and ``[design]`` whose keys are the field names of
         `Vehicle` and `Design`, and optionally ``[tyre]`` (load-sensitive tyres, docs/tyres.md) and
-        ``[suspension.front]`` / ``[suspension.rear]`` (hardware, theory section 11), from which
+        ``[suspension.front]`` / ``[suspension.rear]`` (hardware, theory section 12), from which
         some of ``[design]`` then follows. Values are SI numbers or unit strings (``"520 mm"``).
 
     Returns

@@ -292,10 +292,10 @@ class Vehicle(_Validated):
     )
     gravity: float = _quantity("m/s**2", "m/s**2", "gravitational acceleration g", default=9.81)
     unsprung_mass_front: float = _quantity(
-        "kg", "kg", "front axle's unsprung mass m_uf (both wheels; theory 11.12)", NON_NEGATIVE, default=0.0
+        "kg", "kg", "front axle's unsprung mass m_uf (both wheels; theory 12.12)", NON_NEGATIVE, default=0.0
     )
     unsprung_mass_rear: float = _quantity(
-        "kg", "kg", "rear axle's unsprung mass m_ur (both wheels; theory 11.13)", NON_NEGATIVE, default=0.0
+        "kg", "kg", "rear axle's unsprung mass m_ur (both wheels; theory 12.13)", NON_NEGATIVE, default=0.0
     )
     unsprung_cg_height_front: float = _quantity(
         "m", "mm", "front unsprung mass's CG height above ground h_uf", NON_NEGATIVE, default=0.0
@@ -315,7 +315,7 @@ class Vehicle(_Validated):
             index, at = _first(over)
             sprung, mass = (np.broadcast_to(x, over.shape)[index] for x in (self.sprung_mass, self.mass))
             raise InputError(f"vehicle.sprung_mass{at} = {sprung:g}: expected at most vehicle.mass{at} = {mass:g}")
-        # (11.14): m_S = m - m_uf - m_ur when the unsprung masses are all given; less is mass whose
+        # (12.14): m_S = m - m_uf - m_ur when the unsprung masses are all given; less is mass whose
         # load transfer is not modelled (the sheet's case), more is impossible.
         carried = self.sprung_mass + self.unsprung_mass_front + self.unsprung_mass_rear
         over = np.asarray(carried > self.mass * (1 + 1e-9))

@@ -1,4 +1,4 @@
-"""The hardware layer (theory section 11): hand calculations, a numerical front-view linkage solve,
+"""The hardware layer (theory section 12): hand calculations, a numerical front-view linkage solve,
 the limit cases, the unsprung load transfer, and a car given through hardware or through the roll
 parameters its hardware implies."""
 
@@ -474,7 +474,7 @@ def test_sprung_mass_given_and_agreeing_is_accepted(tmp_path):
     tables = "[suspension.front]\nunsprung_mass = 80.3\nunsprung_cg_height = 0.3\n"
     tables += "[suspension.rear]\nunsprung_mass = 70\nunsprung_cg_height = 0.3\n"
     vehicle, _ = rd.load(_write(tmp_path, tables))
-    assert vehicle.sprung_mass == pytest.approx(1500 - 150.3)  # (11.14), within rounding of the 1350 given
+    assert vehicle.sprung_mass == pytest.approx(1500 - 150.3)  # (12.14), within rounding of the 1350 given
 
 
 def test_a_study_may_not_override_what_the_hardware_determines(tmp_path):

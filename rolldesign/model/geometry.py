@@ -1,4 +1,4 @@
-"""Roll geometry, steady roll and lateral load transfer (theory sections 2-4, 11.4).
+"""Roll geometry, steady roll and lateral load transfer (theory sections 2-4, 12.4).
 
 Each function is one equation of the theory sheet, written for CasADi SX (it also runs on
 floats). ``v`` carries the `Vehicle` fields and ``d`` the `Design` fields by name.
@@ -53,18 +53,18 @@ def roll_angle(v, d, lateral_acceleration) -> Expr:
 
 
 def unsprung_load_transfer_front(v) -> Expr:
-    """m_uf h_uf / d_f [N per m/s^2], per tyre: the front unsprung mass's own load transfer (11.12)."""
+    """m_uf h_uf / d_f [N per m/s^2], per tyre: the front unsprung mass's own load transfer (12.12)."""
     return v.unsprung_mass_front * v.unsprung_cg_height_front / v.track_front
 
 
 def unsprung_load_transfer_rear(v) -> Expr:
-    """m_ur h_ur / d_r [N per m/s^2], per tyre: the rear unsprung mass's own load transfer (11.13)."""
+    """m_ur h_ur / d_r [N per m/s^2], per tyre: the rear unsprung mass's own load transfer (12.13)."""
     return v.unsprung_mass_rear * v.unsprung_cg_height_rear / v.track_rear
 
 
 def load_transfer_front(v, d) -> Expr:
     """Delta W_f / a_y = (m_S/d_f) [K_phi_f h_s / K_phi' + l_r h_f / l] + m_uf h_uf / d_f [N per m/s^2],
-    per tyre (6.4, 11.12)."""
+    per tyre (6.4, 12.12)."""
     elastic = d.roll_stiffness_front * roll_arm(v, d) / effective_roll_stiffness(v, d)
     geometric = v.cg_to_rear_axle * d.roll_centre_height_front / wheelbase(v)
     return v.sprung_mass / v.track_front * (elastic + geometric) + unsprung_load_transfer_front(v)
@@ -72,7 +72,7 @@ def load_transfer_front(v, d) -> Expr:
 
 def load_transfer_rear(v, d) -> Expr:
     """Delta W_r / a_y = (m_S/d_r) [K_phi_r h_s / K_phi' + l_f h_r / l] + m_ur h_ur / d_r [N per m/s^2],
-    per tyre (6.5, 11.13)."""
+    per tyre (6.5, 12.13)."""
     elastic = d.roll_stiffness_rear * roll_arm(v, d) / effective_roll_stiffness(v, d)
     geometric = v.cg_to_front_axle * d.roll_centre_height_rear / wheelbase(v)
     return v.sprung_mass / v.track_rear * (elastic + geometric) + unsprung_load_transfer_rear(v)

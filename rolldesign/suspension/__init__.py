@@ -1,4 +1,4 @@
-"""Suspension hardware behind an axle's roll parameters (theory section 11).
+"""Suspension hardware behind an axle's roll parameters (theory section 12).
 
 The input layer between the car files and the model: springs and anti-roll bars give the roll
 stiffness, the front-view linkage (a swing arm, double-wishbone hardpoints or a MacPherson strut)
@@ -8,7 +8,7 @@ that the optimiser can make hardware quantities NLP variables; the frozen datacl
 hold the validated hardware of one car and turn it into `Design` fields; `tables` reads a car
 file's ``[suspension.front]`` / ``[suspension.rear]``.
 
-Conventions (theory section 11): front view of the axle's left wheel, y to the left from the
+Conventions (theory section 12): front view of the axle's left wheel, y to the left from the
 centreline, z up from the ground, the tyre contact point at (d/2, 0); all values SI.
 """
 

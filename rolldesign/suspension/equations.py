@@ -1,4 +1,4 @@
-"""The hardware layer's equations (theory section 11): one function per equation.
+"""The hardware layer's equations (theory section 12): one function per equation.
 
 Written for floats, numpy arrays and CasADi SX alike (plain arithmetic, no numpy ufuncs), so that
 the optimiser can make hardware quantities NLP variables. Front-view points are ``(y, z)`` of the
@@ -15,12 +15,12 @@ Point = tuple[Expr, Expr]
 
 
 def wheel_rate_of_spring(spring_rate: Expr, motion_ratio: Expr) -> Expr:
-    """k_w = k_s i_s^2 [N/m]: a spring's rate at the wheel, i_s = spring travel per wheel travel (11.1)."""
+    """k_w = k_s i_s^2 [N/m]: a spring's rate at the wheel, i_s = spring travel per wheel travel (12.1)."""
     return spring_rate * motion_ratio**2
 
 
 def anti_roll_bar_wheel_rate(torsional_rate: Expr, lever_arm: Expr, motion_ratio: Expr) -> Expr:
-    """k_b = 2 k_theta i_b^2 / a^2 [N/m]: a U-bar's rate at each wheel in opposite wheel travel (11.2).
+    """k_b = 2 k_theta i_b^2 / a^2 [N/m]: a U-bar's rate at each wheel in opposite wheel travel (12.2).
 
     ``torsional_rate`` k_theta [N m/rad] per radian of relative twist of the two ends, ``lever_arm`` a
     [m] the length of each lever, ``motion_ratio`` i_b the drop-link travel per wheel travel.
@@ -29,17 +29,17 @@ def anti_roll_bar_wheel_rate(torsional_rate: Expr, lever_arm: Expr, motion_ratio
 
 
 def suspension_roll_stiffness(wheel_rate: Expr, bar_wheel_rate: Expr, track: Expr) -> Expr:
-    """K_phi_s = (k_w + k_b) d^2 / 2 [N m/rad], the springs' and bar's roll stiffness (11.3)."""
+    """K_phi_s = (k_w + k_b) d^2 / 2 [N m/rad], the springs' and bar's roll stiffness (12.3)."""
     return (wheel_rate + bar_wheel_rate) * track**2 / 2
 
 
 def tyre_roll_stiffness(tyre_vertical_stiffness: Expr, track: Expr) -> Expr:
-    """K_phi_t = k_t d^2 / 2 [N m/rad], the two tyres' vertical stiffness as a roll stiffness (11.4)."""
+    """K_phi_t = k_t d^2 / 2 [N m/rad], the two tyres' vertical stiffness as a roll stiffness (12.4)."""
     return tyre_vertical_stiffness * track**2 / 2
 
 
 def suspension_roll_share(suspension: Expr, tyres: Expr | None) -> Expr:
-    """sigma = 1 / (1 + K_phi_s / K_phi_t) [-], the body roll's share taken by the suspension (11.5).
+    """sigma = 1 / (1 + K_phi_s / K_phi_t) [-], the body roll's share taken by the suspension (12.5).
 
     ``tyres`` None: rigid tyres, sigma = 1.
     """
@@ -47,22 +47,22 @@ def suspension_roll_share(suspension: Expr, tyres: Expr | None) -> Expr:
 
 
 def roll_stiffness(suspension: Expr, tyres: Expr | None) -> Expr:
-    """K_phi = sigma K_phi_s [N m/rad], the suspension in series with the tyres (11.5)."""
+    """K_phi = sigma K_phi_s [N m/rad], the suspension in series with the tyres (12.5)."""
     return suspension_roll_share(suspension, tyres) * suspension
 
 
 def roll_centre_height(instant_centre_height: Expr, swing_arm_length: Expr, track: Expr) -> Expr:
-    """h = h_ic (d/2) / L [m], the kinematic roll-centre height (11.6); L = inf gives 0."""
+    """h = h_ic (d/2) / L [m], the kinematic roll-centre height (12.6); L = inf gives 0."""
     return instant_centre_height * (track / 2) / swing_arm_length
 
 
 def camber_rate(swing_arm_length: Expr, track: Expr, share: Expr = 1.0) -> Expr:
-    """dgamma/dphi = 1 - sigma d / (2 L) [rad/rad], + = with the roll (11.7); L = inf gives 1."""
+    """dgamma/dphi = 1 - sigma d / (2 L) [rad/rad], + = with the roll (12.7); L = inf gives 1."""
     return 1 - share * track / (2 * swing_arm_length)
 
 
 def roll_steer(bump_steer: Expr, track: Expr, share: Expr = 1.0) -> Expr:
-    """dalpha/dphi = sigma b d / 2 [rad/rad] from the toe curve, b + = toe-in in bump [rad/m] (11.11)."""
+    """dalpha/dphi = sigma b d / 2 [rad/rad] from the toe curve, b + = toe-in in bump [rad/m] (12.11)."""
     return share * bump_steer * track / 2
 
 
@@ -72,7 +72,7 @@ def _cross(p: tuple[Expr, Expr], q: tuple[Expr, Expr]) -> Expr:
 
 
 def intersection(point_1: Point, direction_1: Point, point_2: Point, direction_2: Point) -> tuple[Expr, Expr, Expr]:
-    """Homogeneous (Y, Z, W) of the meeting point of two front-view lines (11.8); W = 0: parallel."""
+    """Homogeneous (Y, Z, W) of the meeting point of two front-view lines (12.8); W = 0: parallel."""
     c1, c2 = _cross(direction_1, point_1), _cross(direction_2, point_2)
     return (
         direction_2[0] * c1 - direction_1[0] * c2,
@@ -84,7 +84,7 @@ def intersection(point_1: Point, direction_1: Point, point_2: Point, direction_2
 def double_wishbone_centre(
     upper_inner: Point, upper_outer: Point, lower_inner: Point, lower_outer: Point
 ) -> tuple[Expr, Expr, Expr]:
-    """Homogeneous instant centre of a double wishbone: where its two arm lines meet (11.8)."""
+    """Homogeneous instant centre of a double wishbone: where its two arm lines meet (12.8)."""
     upper = (upper_outer[0] - upper_inner[0], upper_outer[1] - upper_inner[1])
     lower = (lower_outer[0] - lower_inner[0], lower_outer[1] - lower_inner[1])
     return intersection(upper_inner, upper, lower_inner, lower)
@@ -93,7 +93,7 @@ def double_wishbone_centre(
 def macpherson_centre(
     top_mount: Point, strut_point: Point, lower_inner: Point, lower_outer: Point
 ) -> tuple[Expr, Expr, Expr]:
-    """Homogeneous instant centre of a MacPherson strut (section 11.2).
+    """Homogeneous instant centre of a MacPherson strut (section 12.2).
 
     The line through the top mount at right angles to the strut axis (top mount to ``strut_point``)
     meets the lower arm's line.
@@ -104,23 +104,23 @@ def macpherson_centre(
 
 
 def centre_denominator(centre: tuple[Expr, Expr, Expr], track: Expr) -> Expr:
-    """N = W d/2 - Y of (11.10): zero when the instant centre is at the contact point."""
+    """N = W d/2 - Y of (12.10): zero when the instant centre is at the contact point."""
     y, _, w = centre
     return w * track / 2 - y
 
 
 def roll_centre_height_of_centre(centre: tuple[Expr, Expr, Expr], track: Expr) -> Expr:
-    """h = Z (d/2) / N [m] from a homogeneous instant centre (11.10)."""
+    """h = Z (d/2) / N [m] from a homogeneous instant centre (12.10)."""
     return centre[1] * (track / 2) / centre_denominator(centre, track)
 
 
 def camber_rate_of_centre(centre: tuple[Expr, Expr, Expr], track: Expr, share: Expr = 1.0) -> Expr:
-    """dgamma/dphi = 1 - sigma W (d/2) / N [rad/rad] from a homogeneous instant centre (11.10)."""
+    """dgamma/dphi = 1 - sigma W (d/2) / N [rad/rad] from a homogeneous instant centre (12.10)."""
     return 1 - share * centre[2] * (track / 2) / centre_denominator(centre, track)
 
 
 def swing_arm_of_centre(centre: tuple[float, float, float], track: float) -> tuple[float, float]:
-    """(L, h_ic) [m] of a homogeneous instant centre (11.9), for reports (floats).
+    """(L, h_ic) [m] of a homogeneous instant centre (12.9), for reports (floats).
 
     Parallel arms (W = 0) give L = inf and h_ic = +-inf with the sign of the roll-centre height (0 for
     arms parallel to the ground): the limit in which h_ic / L stays the arms' slope.

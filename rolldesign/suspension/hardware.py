@@ -1,4 +1,4 @@
-"""Validated suspension hardware of one car (theory section 11) and the roll parameters it implies.
+"""Validated suspension hardware of one car (theory section 12) and the roll parameters it implies.
 
 Frozen dataclasses; their values are SI floats (or numpy arrays), checked on construction. The
 arithmetic is that of `rolldesign.suspension.equations`.
@@ -103,7 +103,7 @@ def quantity_info(name: str) -> tuple[str, str, str, tuple]:
 
 @dataclass(frozen=True)
 class Springs:
-    """The stiffness of one axle (11.1-11.5). SI: N/m per wheel; ``tyre_vertical_stiffness`` None = rigid."""
+    """The stiffness of one axle (12.1-12.5). SI: N/m per wheel; ``tyre_vertical_stiffness`` None = rigid."""
 
     wheel_rate: float
     anti_roll_bar_wheel_rate: float = 0.0
@@ -118,18 +118,18 @@ class Springs:
 
     @staticmethod
     def roll_stiffness_and_share(q: Mapping[str, Expr], track: Expr) -> tuple[Expr, Expr]:
-        """(K_phi, sigma) of (11.3-11.5) from the quantities ``q`` (floats or SX)."""
+        """(K_phi, sigma) of (12.3-12.5) from the quantities ``q`` (floats or SX)."""
         suspension = suspension_roll_stiffness(q["wheel_rate"], q["anti_roll_bar_wheel_rate"], track)
         tyres = q.get("tyre_vertical_stiffness")
         tyres = None if tyres is None else tyre_roll_stiffness(tyres, track)
         return roll_stiffness(suspension, tyres), suspension_roll_share(suspension, tyres)
 
     def roll_share(self, track: Expr) -> Expr:
-        """sigma of (11.5) [-]."""
+        """sigma of (12.5) [-]."""
         return self.roll_stiffness_and_share(self.quantities(), track)[1]
 
     def roll_stiffness(self, track: Expr) -> Expr:
-        """K_phi of (11.5) [N m/rad]."""
+        """K_phi of (12.5) [N m/rad]."""
         return self.roll_stiffness_and_share(self.quantities(), track)[0]
 
 
@@ -155,7 +155,7 @@ class _Linkage:
 @dataclass(frozen=True)
 class SwingArm(_Linkage):
     """Front-view swing arm: ``swing_arm_length`` L [m] (+ inboard; +-inf: parallel arms) and
-    ``instant_centre_height`` h_ic [m] (11.6-11.7)."""
+    ``instant_centre_height`` h_ic [m] (12.6-12.7)."""
 
     swing_arm_length: float
     instant_centre_height: float = 0.0
@@ -172,7 +172,7 @@ class SwingArm(_Linkage):
         return {name: getattr(self, name) for name in SWING_ARM}
 
     def roll_centre_and_camber(self, q: Mapping[str, Expr], track: Expr, share: Expr = 1.0) -> tuple[Expr, Expr]:
-        """(11.6) and (11.7); L = inf gives (0, 1 - 0)."""
+        """(12.6) and (12.7); L = inf gives (0, 1 - 0)."""
         length = q["swing_arm_length"]
         return roll_centre_height(q["instant_centre_height"], length, track), camber_rate(length, track, share)
 
@@ -182,7 +182,7 @@ class SwingArm(_Linkage):
 
 
 class _Hardpoints(_Linkage):
-    """A linkage given by front-view points, through its homogeneous instant centre (11.8-11.10)."""
+    """A linkage given by front-view points, through its homogeneous instant centre (12.8-12.10)."""
 
     POINTS: tuple[str, ...] = ()
 
@@ -195,16 +195,16 @@ class _Hardpoints(_Linkage):
         raise NotImplementedError
 
     def centre(self) -> tuple[Expr, Expr, Expr]:
-        """The homogeneous instant centre (Y, Z, W) of (11.8)."""
+        """The homogeneous instant centre (Y, Z, W) of (12.8)."""
         return self.centre_of(self.quantities())
 
     def roll_centre_and_camber(self, q: Mapping[str, Expr], track: Expr, share: Expr = 1.0) -> tuple[Expr, Expr]:
-        """(11.10)."""
+        """(12.10)."""
         centre = self._checked(self.centre_of(q), track)
         return roll_centre_height_of_centre(centre, track), camber_rate_of_centre(centre, track, share)
 
     def swing_arm(self, track: float) -> tuple[float, float]:
-        """(L, h_ic) [m] of (11.9) (L = inf for parallel arms)."""
+        """(L, h_ic) [m] of (12.9) (L = inf for parallel arms)."""
         return swing_arm_of_centre(self._checked(self.centre(), track), track)
 
     def _checked(self, centre: tuple[Expr, Expr, Expr], track: Expr) -> tuple[Expr, Expr, Expr]:
@@ -249,7 +249,7 @@ class DoubleWishbone(_Hardpoints):
                 )
 
     def centre_of(self, q: Mapping[str, Expr]) -> tuple[Expr, Expr, Expr]:
-        """(11.8): where the two arm lines meet."""
+        """(12.8): where the two arm lines meet."""
         return double_wishbone_centre(*self._points(q, *DOUBLE_WISHBONE_POINTS))
 
 
@@ -275,7 +275,7 @@ class MacPherson(_Hardpoints):
             raise InputError(f"macpherson.strut_point = {self.strut_point}: expected a point other than top_mount")
 
     def centre_of(self, q: Mapping[str, Expr]) -> tuple[Expr, Expr, Expr]:
-        """Section 11.2: the normal to the strut at the top mount meets the lower arm's line."""
+        """Section 12.2: the normal to the strut at the top mount meets the lower arm's line."""
         return macpherson_centre(*self._points(q, *MACPHERSON_POINTS))
 
 
@@ -295,9 +295,9 @@ DERIVED = {
 class AxleHardware:
     """The hardware of one axle; each part optional (None: that roll parameter stays in ``[design]``).
 
-    ``springs`` gives the roll stiffness (11.5); ``geometry`` the roll-centre height and camber rate
-    (11.6-11.10); ``bump_steer`` [rad/m] the roll steer (11.11); ``unsprung_mass`` [kg] and
-    ``unsprung_cg_height`` [m] the unsprung load transfer (11.12-11.13), given together.
+    ``springs`` gives the roll stiffness (12.5); ``geometry`` the roll-centre height and camber rate
+    (12.6-12.10); ``bump_steer`` [rad/m] the roll steer (12.11); ``unsprung_mass`` [kg] and
+    ``unsprung_cg_height`` [m] the unsprung load transfer (12.12-12.13), given together.
     """
 
     springs: Springs | None = None

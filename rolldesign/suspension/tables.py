@@ -1,4 +1,4 @@
-"""Reading ``[suspension.front]`` / ``[suspension.rear]`` tables into `Suspension` (theory section 11)."""
+"""Reading ``[suspension.front]`` / ``[suspension.rear]`` tables into `Suspension` (theory section 12)."""
 
 from __future__ import annotations
 
