@@ -399,15 +399,22 @@ class Suspension:
         """Axle name -> its hardware, for the axles that have some."""
         return {axle: getattr(self, axle) for axle in AXLES if getattr(self, axle) is not None}
 
-    def design_fields(self, vehicle: Any) -> dict[str, Expr]:
+    def design_fields(self, vehicle: Any, values: Mapping[str, Expr] | None = None) -> dict[str, Expr]:
         """`Design` field name -> value for every roll parameter the hardware determines (SI).
 
-        ``vehicle`` supplies the treads (``track_front``, ``track_rear``).
+        ``vehicle`` supplies the treads (``track_front``, ``track_rear``: numbers or SX); ``values``
+        replace hardware quantities by `variable_name` (floats or CasADi SX: the optimiser's variables).
         """
+        changes: dict[str, dict[str, Expr]] = {}
+        for name, value in (values or {}).items():
+            axle, quantity = split_variable_name(name)
+            if axle not in self.axles():
+                raise InputError(f"{name!r}: the car has no [suspension.{axle}] hardware")
+            changes.setdefault(axle, {})[quantity] = value
         out = {}
         for axle, hardware in self.axles().items():
             try:
-                parameters = hardware.roll_parameters(getattr(vehicle, f"track_{axle}"))
+                parameters = hardware.roll_parameters(getattr(vehicle, f"track_{axle}"), changes.get(axle))
             except InputError as exc:
                 raise InputError(f"[suspension.{axle}]: {exc}") from None
             out.update({f"{name}_{axle}": value for name, value in parameters.items()})
