@@ -483,7 +483,7 @@ def test_a_study_may_not_override_what_the_hardware_determines(tmp_path):
     with pytest.raises(rd.InputError, match="roll_stiffness_front follows from the springs of"):
         rd.load(study)
     study.write_text(f'car = "{SEDAN_HARDWARE}"\n[suspension.front]\nwheel_rate = 1\n')
-    with pytest.raises(rd.InputError, match=r"give the suspension either in \[suspension\] or through car"):
+    with pytest.raises(rd.InputError, match=r"give the suspension in the car file .*, not next to car = \.\.\."):
         rd.load(study)
 
 
@@ -575,3 +575,22 @@ def test_changed_hardware_quantities_give_a_validated_copy():
         suspension.with_quantities({"front.wheel_rate": 1.0})
     assert sus.quantity_info("lower_inner_z")[:2] == ("m", "mm")
     assert sus.quantity_info("anti_roll_bar_wheel_rate")[:2] == ("N/m", "kN/m")
+
+
+def test_a_variant_of_a_hardware_car_keeps_its_hardware_consistent(tmp_path):
+    # car = ... overrides: new treads move the implied roll parameters, a new mass moves m_S (12.14)
+    variant = tmp_path / "variant.toml"
+    variant.write_text(f'car = "{SEDAN_HARDWARE}"\n[vehicle]\nmass = "1600 kg"\ntrack_front = "1.60 m"\n')
+    vehicle, design = rd.load(variant)
+    _, _, suspension = load_with_suspension(SEDAN_HARDWARE)
+    assert vehicle.sprung_mass == 1600.0 - 150.0
+    assert design.roll_stiffness_front == pytest.approx(suspension.front.springs.roll_stiffness(1.60), rel=1e-15)
+    assert design.roll_centre_height_front == pytest.approx(suspension.front.geometry.roll_centre_height(1.60))
+    variant.write_text(f'car = "{SEDAN_HARDWARE}"\n[vehicle]\nsprung_mass = "1400 kg"\n')
+    with pytest.raises(rd.InputError, match="vehicle.sprung_mass = 1400 kg: expected mass - unsprung masses = 1350 kg"):
+        rd.load(variant)
+    variant.write_text(f'car = "{SEDAN_HARDWARE}"\n[vehicle]\nunsprung_mass_rear = 60\n')
+    with pytest.raises(
+        rd.InputError, match=r"unsprung_mass_rear is also given as unsprung_mass in \[suspension.rear\]"
+    ):
+        rd.load(variant)

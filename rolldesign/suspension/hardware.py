@@ -1,104 +1,27 @@
 """Validated suspension hardware of one car (theory section 12) and the roll parameters it implies.
 
 Frozen dataclasses; their values are SI floats (or numpy arrays), checked on construction. The
-arithmetic is that of `rolldesign.suspension.equations`.
+arithmetic is that of `rolldesign.suspension.equations`; any quantity may be replaced by a CasADi SX
+expression (`AxleHardware.roll_parameters`), which is how the optimiser varies hardware.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any
 
 from ..errors import InputError, suggest
-from ..params import ANY, NON_NEGATIVE, POSITIVE, checked
 from .equations import (
     Expr,
-    Point,
-    camber_rate,
-    camber_rate_of_centre,
-    centre_denominator,
-    double_wishbone_centre,
-    macpherson_centre,
-    roll_centre_height,
-    roll_centre_height_of_centre,
     roll_steer,
     roll_stiffness,
     suspension_roll_share,
     suspension_roll_stiffness,
-    swing_arm_of_centre,
     tyre_roll_stiffness,
 )
-
-AXLES = ("front", "rear")
-
-
-@dataclass(frozen=True)
-class _Spec:
-    unit: str
-    description: str
-    check: tuple = POSITIVE
-
-
-def _validate(obj: Any, specs: Mapping[str, _Spec], where: str) -> None:
-    for name, spec in specs.items():
-        value = getattr(obj, name)
-        if value is not None:
-            object.__setattr__(obj, name, checked(value, spec.unit, spec.check, f"{where}.{name}"))
-
-
-def _point(value: Any, where: str) -> Point:
-    """A front-view point ``[y, z]`` (numbers in m or unit strings) as a tuple of floats."""
-    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 2:
-        raise InputError(f"{where} = {value!r}: expected a front-view point [y, z] (m, or unit strings)")
-    return tuple(float(checked(x, "m", ANY, f"{where}[{i}]")) for i, x in enumerate(value))
-
-
-SPRINGS = {
-    "wheel_rate": _Spec("N/m", "spring rate at the wheel k_w (motion ratio included), per wheel", NON_NEGATIVE),
-    "anti_roll_bar_wheel_rate": _Spec(
-        "N/m", "anti-roll bar's rate at each wheel, opposite wheel travel k_b", NON_NEGATIVE
-    ),
-    "tyre_vertical_stiffness": _Spec("N/m", "vertical stiffness of one tyre k_t (in series; omitted = rigid)"),
-}
-SPRING_PARTS = {
-    "spring_rate": _Spec("N/m", "the coil spring's own rate k_s"),
-    "spring_motion_ratio": _Spec("dimensionless", "spring travel per wheel travel i_s"),
-    "anti_roll_bar_torsional_rate": _Spec("N*m/rad", "anti-roll bar torque per rad of end-to-end twist", NON_NEGATIVE),
-    "anti_roll_bar_lever_arm": _Spec("m", "length of each of the bar's levers a"),
-    "anti_roll_bar_motion_ratio": _Spec("dimensionless", "drop-link travel per wheel travel i_b"),
-}
-SWING_ARM = {
-    "swing_arm_length": _Spec(
-        "m",
-        "contact point to front-view instant centre L, + inboard (inf: parallel arms)",
-        (lambda x: x != 0, "expected a length != 0 (+ inboard, - outboard, inf: parallel arms)"),
-    ),
-    "instant_centre_height": _Spec("m", "front-view instant centre height above ground h_ic", ANY),
-}
-OTHER = {
-    "bump_steer": _Spec("rad/m", "toe change per wheel travel b, + = toe-in in bump", ANY),
-    "unsprung_mass": _Spec("kg", "the axle's unsprung mass m_u (both wheels)", NON_NEGATIVE),
-    "unsprung_cg_height": _Spec("m", "the unsprung mass's CG height above ground h_u", NON_NEGATIVE),
-}
-DOUBLE_WISHBONE_POINTS = ("upper_inner", "upper_outer", "lower_inner", "lower_outer")
-MACPHERSON_POINTS = ("top_mount", "strut_point", "lower_inner", "lower_outer")
-
-#: Display units of the hardware quantities (SI unit -> unit shown in reports).
-DISPLAY = {"N/m": "kN/m", "m": "mm", "rad/m": "mrad/m", "kg": "kg"}
-
-
-def quantity_info(name: str) -> tuple[str, str, str, tuple]:
-    """(SI unit, display unit, description, admissible check) of a hardware quantity of `AxleHardware.quantities`."""
-    spec = (SPRINGS | SWING_ARM | OTHER).get(name)
-    if spec is not None:
-        return spec.unit, DISPLAY.get(spec.unit, spec.unit), spec.description, spec.check
-    point, _, axis = name.rpartition("_")
-    if point in (*DOUBLE_WISHBONE_POINTS, *MACPHERSON_POINTS) and axis in ("y", "z"):
-        where = "lateral position from the centreline" if axis == "y" else "height above ground"
-        return "m", "mm", f"{point.replace('_', ' ')} hardpoint, {where}", ANY
-    raise KeyError(name)
+from .linkages import DoubleWishbone, Geometry, MacPherson, SwingArm
+from .specs import AXLES, OTHER, SPRINGS, SWING_ARM, _validate
 
 
 @dataclass(frozen=True)
@@ -131,155 +54,6 @@ class Springs:
     def roll_stiffness(self, track: Expr) -> Expr:
         """K_phi of (12.5) [N m/rad]."""
         return self.roll_stiffness_and_share(self.quantities(), track)[0]
-
-
-class _Linkage:
-    """A front-view geometry: its scalar quantities and the roll centre and camber rate they give."""
-
-    def quantities(self) -> dict[str, float]:
-        raise NotImplementedError
-
-    def roll_centre_and_camber(self, q: Mapping[str, Expr], track: Expr, share: Expr = 1.0) -> tuple[Expr, Expr]:
-        """(h [m], dgamma/dphi [rad/rad]) from the quantities ``q`` (floats or SX) and the roll share sigma."""
-        raise NotImplementedError
-
-    def roll_centre_height(self, track: Expr) -> Expr:
-        """The roll-centre height h [m]."""
-        return self.roll_centre_and_camber(self.quantities(), track)[0]
-
-    def camber_rate(self, track: Expr, share: Expr = 1.0) -> Expr:
-        """The camber rate dgamma/dphi [rad/rad], + = with the roll."""
-        return self.roll_centre_and_camber(self.quantities(), track, share)[1]
-
-
-@dataclass(frozen=True)
-class SwingArm(_Linkage):
-    """Front-view swing arm: ``swing_arm_length`` L [m] (+ inboard; +-inf: parallel arms) and
-    ``instant_centre_height`` h_ic [m] (12.6-12.7)."""
-
-    swing_arm_length: float
-    instant_centre_height: float = 0.0
-
-    def __post_init__(self) -> None:
-        length = self.swing_arm_length
-        if isinstance(length, (int, float)) and not isinstance(length, bool) and math.isinf(length):
-            _validate(self, {"instant_centre_height": SWING_ARM["instant_centre_height"]}, "swingarm")
-            return
-        _validate(self, SWING_ARM, "swingarm")
-
-    def quantities(self) -> dict[str, float]:
-        """``swing_arm_length`` and ``instant_centre_height``."""
-        return {name: getattr(self, name) for name in SWING_ARM}
-
-    def roll_centre_and_camber(self, q: Mapping[str, Expr], track: Expr, share: Expr = 1.0) -> tuple[Expr, Expr]:
-        """(12.6) and (12.7); L = inf gives (0, 1 - 0)."""
-        length = q["swing_arm_length"]
-        return roll_centre_height(q["instant_centre_height"], length, track), camber_rate(length, track, share)
-
-    def swing_arm(self, track: float) -> tuple[float, float]:
-        """(L, h_ic) [m]."""
-        return self.swing_arm_length, self.instant_centre_height
-
-
-class _Hardpoints(_Linkage):
-    """A linkage given by front-view points, through its homogeneous instant centre (12.8-12.10)."""
-
-    POINTS: tuple[str, ...] = ()
-
-    def quantities(self) -> dict[str, float]:
-        """``<point>_y`` and ``<point>_z`` of every hardpoint [m]."""
-        return {f"{name}_{axis}": getattr(self, name)[i] for name in self.POINTS for i, axis in enumerate("yz")}
-
-    def centre_of(self, q: Mapping[str, Expr]) -> tuple[Expr, Expr, Expr]:
-        """The homogeneous instant centre (Y, Z, W) from the quantities ``q``."""
-        raise NotImplementedError
-
-    def centre(self) -> tuple[Expr, Expr, Expr]:
-        """The homogeneous instant centre (Y, Z, W) of (12.8)."""
-        return self.centre_of(self.quantities())
-
-    def roll_centre_and_camber(self, q: Mapping[str, Expr], track: Expr, share: Expr = 1.0) -> tuple[Expr, Expr]:
-        """(12.10)."""
-        centre = self._checked(self.centre_of(q), track)
-        return roll_centre_height_of_centre(centre, track), camber_rate_of_centre(centre, track, share)
-
-    def swing_arm(self, track: float) -> tuple[float, float]:
-        """(L, h_ic) [m] of (12.9) (L = inf for parallel arms)."""
-        return swing_arm_of_centre(self._checked(self.centre(), track), track)
-
-    def _checked(self, centre: tuple[Expr, Expr, Expr], track: Expr) -> tuple[Expr, Expr, Expr]:
-        if all(isinstance(x, (int, float)) for x in (*centre, track)):
-            name = type(self).__name__.lower()
-            y, z, w = centre
-            if max(abs(y), abs(z), abs(w)) == 0:
-                raise InputError(
-                    f"{name}: the two arm lines are one line: expected lines that meet once or are parallel"
-                )
-            if abs(centre_denominator(centre, track)) <= 1e-12 * (abs(y) + abs(w) * abs(track)):
-                raise InputError(
-                    f"{name}: the instant centre is at the tyre contact point (d/2, 0): expected it elsewhere"
-                )
-        return centre
-
-    @staticmethod
-    def _points(q: Mapping[str, Expr], *names: str) -> list[tuple[Expr, Expr]]:
-        return [(q[f"{name}_y"], q[f"{name}_z"]) for name in names]
-
-
-@dataclass(frozen=True)
-class DoubleWishbone(_Hardpoints):
-    """Front-view hardpoints [y, z] of a double wishbone (left wheel, static ride height) [m]."""
-
-    upper_inner: Point
-    upper_outer: Point
-    lower_inner: Point
-    lower_outer: Point
-
-    POINTS: ClassVar[tuple[str, ...]] = DOUBLE_WISHBONE_POINTS
-
-    def __post_init__(self) -> None:
-        for name in DOUBLE_WISHBONE_POINTS:
-            object.__setattr__(self, name, _point(getattr(self, name), f"doublewishbone.{name}"))
-        for arm in ("upper", "lower"):
-            inner, outer = getattr(self, f"{arm}_inner"), getattr(self, f"{arm}_outer")
-            if inner == outer:
-                raise InputError(
-                    f"doublewishbone.{arm}_outer = {list(outer)}: "
-                    f"expected a point other than {arm}_inner (an arm of length 0)"
-                )
-
-    def centre_of(self, q: Mapping[str, Expr]) -> tuple[Expr, Expr, Expr]:
-        """(12.8): where the two arm lines meet."""
-        return double_wishbone_centre(*self._points(q, *DOUBLE_WISHBONE_POINTS))
-
-
-@dataclass(frozen=True)
-class MacPherson(_Hardpoints):
-    """Front-view points [y, z] of a MacPherson strut (left wheel) [m]; ``strut_point`` None = the ball joint."""
-
-    top_mount: Point
-    lower_inner: Point
-    lower_outer: Point
-    strut_point: Point | None = None
-
-    POINTS: ClassVar[tuple[str, ...]] = MACPHERSON_POINTS
-
-    def __post_init__(self) -> None:
-        if self.strut_point is None:
-            object.__setattr__(self, "strut_point", self.lower_outer)
-        for name in MACPHERSON_POINTS:
-            object.__setattr__(self, name, _point(getattr(self, name), f"macpherson.{name}"))
-        if self.lower_inner == self.lower_outer:
-            raise InputError(f"macpherson.lower_outer = {self.lower_outer}: expected a point other than lower_inner")
-        if self.strut_point == self.top_mount:
-            raise InputError(f"macpherson.strut_point = {self.strut_point}: expected a point other than top_mount")
-
-    def centre_of(self, q: Mapping[str, Expr]) -> tuple[Expr, Expr, Expr]:
-        """Section 12.2: the normal to the strut at the top mount meets the lower arm's line."""
-        return macpherson_centre(*self._points(q, *MACPHERSON_POINTS))
-
-
-Geometry = SwingArm | DoubleWishbone | MacPherson
 
 
 #: Design field (without its _front/_rear) -> the hardware keys it follows from.

@@ -9,23 +9,9 @@ from typing import Any
 from ..errors import InputError, suggest
 from ..params import checked
 from .equations import anti_roll_bar_wheel_rate, wheel_rate_of_spring
-from .hardware import (
-    AXLES,
-    DOUBLE_WISHBONE_POINTS,
-    OTHER,
-    SPRING_PARTS,
-    SPRINGS,
-    SWING_ARM,
-    AxleHardware,
-    DoubleWishbone,
-    Geometry,
-    MacPherson,
-    Springs,
-    Suspension,
-    SwingArm,
-    _point,
-    _Spec,
-)
+from .hardware import AxleHardware, Springs, Suspension
+from .linkages import DoubleWishbone, Geometry, MacPherson, SwingArm
+from .specs import AXLES, DOUBLE_WISHBONE_POINTS, OTHER, SPRING_PARTS, SPRINGS, SWING_ARM, _point, _Spec
 
 
 def check_keys(table: Mapping[str, Any], valid: tuple[str, ...], where: str) -> None:
