@@ -27,8 +27,18 @@ def _wait_for(condition, timeout: float) -> bool:
     return False
 
 
+def _casadi_loading(proc: subprocess.Popen) -> bool:
+    """True once the process has mapped CasADi's library (it is loading the model), or after 0.25 s off Linux."""
+    try:
+        with open(f"/proc/{proc.pid}/maps", encoding="utf-8", errors="replace") as maps:
+            return "casadi" in maps.read()
+    except OSError:
+        time.sleep(0.25)
+        return True
+
+
 def _interrupted(argv: list[str], started, delay: float) -> tuple[int, str, str]:
-    """Run the command, wait until ``started()`` and ``delay`` more seconds, then Ctrl-C it."""
+    """Run the command, wait until ``started(proc)`` and ``delay`` more seconds, then Ctrl-C it."""
     proc = subprocess.Popen(
         [sys.executable, "-m", "rolldesign.cli", *argv],
         stdout=subprocess.PIPE,
@@ -37,7 +47,7 @@ def _interrupted(argv: list[str], started, delay: float) -> tuple[int, str, str]
         start_new_session=True,  # its own process group, like a terminal's foreground job
     )
     try:
-        assert _wait_for(started, 60), "the command never started"
+        assert _wait_for(lambda: started(proc), 60), "the command never started"
         time.sleep(delay)
         assert proc.poll() is None, proc.communicate()
         os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C does: the whole foreground group
@@ -60,7 +70,7 @@ def test_ctrl_c_during_a_long_optimize_exits_130_and_leaves_no_partial_file(tmp_
     # thousands of starts take minutes: the run is certainly still solving when SIGINT arrives
     argv = ["optimize", LONG_STUDY, "--starts", "5000", "--out", str(out), "--workers", str(workers)]
     # the --out folder is made just before the solves start (inside the command's error handling)
-    returncode, stdout, stderr = _interrupted(argv, out.is_dir, delay)
+    returncode, stdout, stderr = _interrupted(argv, lambda proc: out.is_dir(), delay)
     assert returncode == 130, stderr
     assert stderr == "rolldesign optimize: interrupted\n"
     assert stdout == ""
@@ -137,7 +147,9 @@ def test_the_write_pattern_catches_writes():
 def test_ctrl_c_while_the_model_loads_is_one_line_exit_130():
     # `import rolldesign` is light (its names load on first use): the command line's own handling
     # covers the ~0.5 s in which CasADi, pint and the model load
-    returncode, stdout, stderr = _interrupted(["optimize", LONG_STUDY, "--starts", "5000"], lambda: True, 0.25)
+    # "while the model loads": once the CasADi library is mapped into the process (Linux), else after 0.25 s;
+    # a fixed delay alone can land in the interpreter's own start-up on a loaded machine, before any code of ours
+    returncode, stdout, stderr = _interrupted(["optimize", LONG_STUDY, "--starts", "5000"], _casadi_loading, 0.0)
     assert returncode == 130, stderr
     assert re.fullmatch(r"rolldesign( optimize)?: interrupted\n", stderr), stderr
     assert stdout == ""
