@@ -186,10 +186,12 @@ FLAGS = {
     "roll_mode_defined": "the roll factor's c > 0; 0: roll_natural_frequency, roll_damping_ratio NaN",
     "yaw_rate_response_in_range": "the yaw rate reaches 90 % within the step search (30 s); 0: response time NaN",
     "yaw_rate_bandwidth_in_range": "the -3 dB point lies in 0.01-100 Hz; 0: yaw_rate_bandwidth NaN",
-    "steady_state_exists": "tyres: |a_y| within the limit; 0: per-a_y metrics NaN (single car: LimitExceededError)",
-    "steady_state_converged": "tyres: the Newton solves converged; 0: per-a_y (or all tyre) metrics NaN",
-    "wheel_lift_front": "tyres: an inner front tyre has lifted (it makes no force)",
-    "wheel_lift_rear": "tyres: an inner rear tyre has lifted",
+    "step_peaks_proven": "the tail bound proves the step peaks global within 300 s (docs/transient.md); "
+    "0: yaw_rate_peak_time, yaw_rate_overshoot, roll_angle_overshoot NaN",
+    "modes_distinct": "yaw and roll modes told apart (docs/transient.md M1): yaw participation share in "
+    "[0.75, 2] and not all four eigenvalues real; 0 near a crossing: yaw_*/roll_* natural frequencies and "
+    "damping ratios are participation-weighted blends (continuous); 0 with four real eigenvalues or a share "
+    "above 2 (a root of one mode near one of the other): the modes may exchange roots",
 }
 
 
@@ -243,7 +245,8 @@ def _needed(kind: str, wanted: tuple[str, ...]) -> tuple[str, ...]:
     """The metrics to compute: those asked for and those the flags read."""
     extra = ["effective_roll_stiffness", "equivalent_stability_factor", "natural_frequency_squared"]
     if TRANSIENT_METRICS & set(wanted):
-        extra += ["reduced_roll_inertia", "mode_residual", "max_real_eigenvalue"]
+        extra += ["reduced_roll_inertia", "mode_residual", "max_real_eigenvalue", "yaw_mode_participation"]
+        extra += ["yaw_damping_ratio", "roll_damping_ratio"]
     if kind == "load_sensitive":
         extra += ["lateral_acceleration_limit", "limit_balance", *_WHEEL_LOADS]
     return tuple(dict.fromkeys((*wanted, *extra)))
@@ -487,6 +490,14 @@ def _transient_flags(raw: dict[str, Any]) -> dict[str, Any]:
     flags = {"roll_inertia_consistent": consistent, "modes_converged": converged, "directionally_stable": stable}
     # searched on bounded grids (step.MAX_TIME, frequency.GRID): e.g. just below an oversteering car's
     # critical speed the yaw rate rises too slowly and the bandwidth falls below 0.01 Hz
+    over_damped = [~(raw[n] < 1) for n in ("yaw_damping_ratio", "roll_damping_ratio")]  # NaN: c < 0, real too
+    share = raw["yaw_mode_participation"]
+    separate = (share >= 0.5 + modes.CROSSING_BAND) & (share <= modes.MAX_PARTICIPATION)
+    separate &= ~(over_damped[0] & over_damped[1])
+    flags["modes_distinct"] = converged & separate
+    peaks = [raw[n] for n in ("yaw_rate_overshoot", "yaw_rate_peak_time", "roll_angle_overshoot") if n in raw]
+    if peaks:
+        flags["step_peaks_proven"] = stable & ~np.any([np.isnan(x) for x in peaks], axis=0)
     for name, flag in (
         ("yaw_natural_frequency", "yaw_mode_defined"),
         ("roll_natural_frequency", "roll_mode_defined"),

@@ -20,6 +20,23 @@ in Python on symbolic values):
    the s-coefficient alpha_1 of the partial fraction (adj_00 + adj_11)(s) / Q(s) = (alpha_1 s + beta_1)/q1
    + ..., a smooth real function of the factors, so no complex arithmetic is needed.
 
+5. **Crossings (M1).** Where the yaw and roll frequencies cross, the two modes mix and exchange character
+   (mode veering: the sedan near 72 km/h), and the label "yaw" passes from one factor to the other where
+   the yaw participation share s of a factor crosses 1/2. So that no metric jumps there, the yaw and roll
+   natural frequencies and damping ratios are, within `CROSSING_BAND` of s = 1/2, participation-weighted
+   blends of the two factors' values:
+
+       m_yaw = w m(q_yaw) + (1 - w) m(q_roll),   m_roll = w m(q_roll) + (1 - w) m(q_yaw),
+       w = 1/2 + (15 x - 10 x^3 + 3 x^5)/16,   x = min((s - 1/2)/CROSSING_BAND, 1)                (M1)
+
+   (s >= 1/2 is the share of the factor labelled yaw; w is C2 and equals 1 at the band's edge, so outside
+   the band the metrics are the modes' own; at s = 1/2 both labels give the mean, so the metrics are
+   continuous through the swap). `evaluate` flags ``modes_distinct`` = 0 inside the band, and where the
+   modes cannot be told apart at all: when all four eigenvalues are real (both modes over-damped, the
+   pairing is ambiguous) or the share exceeds `MAX_PARTICIPATION` (a root of one factor close to a root
+   of the other: two real roots of different modes can merge into a complex pair there, so the factors
+   exchange roots and their metrics jump; the share grows without bound at such a collision).
+
 A quadratic s^2 + b s + c gives omega_n = sqrt(c) and zeta = b / (2 sqrt(c)) whether its roots are
 complex (zeta < 1) or real (zeta >= 1). `ModeFactors.residual` (dimensionless remainder of the
 division, ~1e-16 when converged) and `yaw_participation` let numeric callers check the result;
@@ -48,6 +65,11 @@ NEWTON_STEPS = 3
 FINAL_NEWTON_STEPS = 12
 #: Dimensionless remainder above which a factorisation counts as not converged.
 RESIDUAL_TOLERANCE = 1e-9
+#: Half-width in yaw participation share around 1/2 where the yaw and roll mode metrics are blended (M1).
+CROSSING_BAND = 0.25
+#: Yaw participation share above which a root of one mode is close to a root of the other (the share grows
+#: without bound at such a collision, where the two factors may exchange roots): ``modes_distinct`` = 0.
+MAX_PARTICIPATION = 2.0
 
 
 @dataclass(frozen=True)
@@ -262,24 +284,42 @@ def max_real_part(factor) -> Expr:
     return -b / 2 + ca.if_else(disc > 0, ca.sqrt(ca.fabs(disc)), 0)
 
 
+def crossing_weight(share) -> Expr:
+    """w of M1: 1 outside the crossing band, 1/2 at share = 1/2 (C2 smooth step in between)."""
+    x = ca.fmin((share - 0.5) / CROSSING_BAND, 1)
+    return 0.5 + (15 * x - 10 * x**3 + 3 * x**5) / 16
+
+
+def blended(metric, factors: ModeFactors, mode: str) -> Expr:
+    """``metric`` (natural_frequency or damping_ratio) of the yaw or roll mode, blended near a crossing (M1).
+
+    Outside the band the value is the mode's own (the other factor is not read, so a NaN there, e.g. a real
+    pair of opposite sign, does not leak in).
+    """
+    own, other = (factors.yaw, factors.roll) if mode == "yaw" else (factors.roll, factors.yaw)
+    w = crossing_weight(factors.yaw_participation)
+    inside = factors.yaw_participation < 0.5 + CROSSING_BAND
+    return ca.if_else(inside, w * metric(own) + (1 - w) * metric(other), metric(own))
+
+
 def yaw_natural_frequency(v, d, speed) -> Expr:
-    """3-DOF yaw-mode natural frequency [rad/s]."""
-    return natural_frequency(mode_factors(v, d, speed).yaw)
+    """3-DOF yaw-mode natural frequency [rad/s] (M1 near a crossing)."""
+    return blended(natural_frequency, mode_factors(v, d, speed), "yaw")
 
 
 def yaw_damping_ratio(v, d, speed) -> Expr:
-    """3-DOF yaw-mode damping ratio [-]."""
-    return damping_ratio(mode_factors(v, d, speed).yaw)
+    """3-DOF yaw-mode damping ratio [-] (M1 near a crossing)."""
+    return blended(damping_ratio, mode_factors(v, d, speed), "yaw")
 
 
 def roll_natural_frequency(v, d, speed) -> Expr:
-    """3-DOF roll-mode natural frequency [rad/s]."""
-    return natural_frequency(mode_factors(v, d, speed).roll)
+    """3-DOF roll-mode natural frequency [rad/s] (M1 near a crossing)."""
+    return blended(natural_frequency, mode_factors(v, d, speed), "roll")
 
 
 def roll_damping_ratio(v, d, speed) -> Expr:
-    """3-DOF roll-mode damping ratio [-]."""
-    return damping_ratio(mode_factors(v, d, speed).roll)
+    """3-DOF roll-mode damping ratio [-] (M1 near a crossing)."""
+    return blended(damping_ratio, mode_factors(v, d, speed), "roll")
 
 
 def max_real_eigenvalue(v, d, speed) -> Expr:

@@ -4,16 +4,32 @@ With the characteristic quartic factored as Q = q_y q_r (`modes`), an output who
 N(s)/Q(s) (N a cubic: yaw rate and roll angle have no direct feed-through) splits into partial fractions
 (alpha_i s + beta_i) / (s^2 + b_i s + c_i). Each gives a closed-form step response
 
-    y_i(t) = (beta_i/c_i)(1 - E_c(t)) + (alpha_i - beta_i sigma_i/c_i) E_s(t),   sigma_i = b_i/2,
+    y_i(t) = (beta_i/c_i)(1 - E_c(t)) + (alpha_i - beta_i sigma_i/c_i) E_s(t),   sigma_i = b_i/2,     (T1)
 
 with E_c = e^(-sigma t) cos(kappa t), E_s = e^(-sigma t) sin(kappa t)/kappa, kappa^2 = c - sigma^2 (cosh and
 sinh for a real pair, a series for kappa t -> 0), so the response is exact at any t (no integrator).
-Peak and 90 % times are found on a time grid scaled by the slowest mode, then refined by Newton steps on
-dy/dt = 0 and y = 0.9 y_ss (unrolled, SX). Definitions (also in docs/transient.md):
+Definitions (also in docs/transient.md):
 
 - response time: first t with y(t) = 0.9 y_ss;
-- peak: the global maximum of y(t)/y_ss over t >= 0; overshoot = max(peak/y_ss - 1, 0), and the peak time
-  is +inf when the response never exceeds its steady state (overshoot 0).
+- peak: the global maximum of y(t)/y_ss over t > 0; overshoot = max(peak/y_ss - 1, 0), and the peak time
+  is +inf when the response never exceeds its steady state (overshoot 0: the supremum, y_ss, is reached
+  only as t -> inf).
+
+**Global peak, proven (T2-T4).** Normalised, y/y_ss - 1 = sum_i [-A_i E_c,i(t) + B_i E_s,i(t)] with
+A_i = beta_i/(c_i y_ss), B_i = (alpha_i - beta_i sigma_i/c_i)/y_ss. For t >= T, with rho_i < 0 the largest
+real part of the roots of factor i, |E_c| <= e^(rho t) and |E_s| <= e^(rho t) min(t, 1/|kappa|), so
+
+    sup_{t >= T} |y/y_ss - 1| <= S(T) = sum_i e^(rho_i T) (|A_i| + |B_i| min(1/|kappa_i|, max(T, 1/|rho_i|)))  (T2)
+
+(sup_{t >= T} t e^(rho (t - T)) = max(T, 1/|rho|) up to a factor <= 1). The search runs on a first grid
+over `TIME_CONSTANTS` slowest time constants (best value p_1 found there), then on a second grid up to the
+tail time T* with S(T*) <= eps = max(p_1 - 1, `PEAK_TOLERANCE`) for every output (T3, by the fixed point
+T <- max_i ln(2 C_i(T)/eps)/|rho_i|, C_i the bracket of T2, which only grows with T). After T* no value
+exceeds p_1 (or 1 + `PEAK_TOLERANCE`), so the best of both grids, refined by Newton steps on dy/dt = 0, is
+the global maximum (T4), to within `PEAK_TOLERANCE` of the steady state when the overshoot is smaller.
+When the bound cannot be met by `TAIL_MAX_TIME` (a car within a hair of its critical speed) the peak
+metrics are NaN (flag ``step_peaks_proven``). The grids only choose the Newton start, so the
+derivatives are those of the exact stationary point.
 """
 
 from __future__ import annotations
@@ -26,11 +42,18 @@ from .geometry import Expr
 from .modes import max_real_part, memoised_by_identity, mode_factors, partial_fractions
 from .three_dof import state_space_matrices
 
-#: Grid points of the search for the peak and the 90 % crossing.
+#: Grid points of the first search grid (peak and 90 % crossing), and of the tail grid.
 GRID_POINTS = 100
-#: The grid ends at this many time constants of the slowest mode (capped at `MAX_TIME`).
+TAIL_GRID_POINTS = 100
+#: The first grid ends at this many time constants of the slowest mode (capped at `MAX_TIME`).
 TIME_CONSTANTS = 7.0
 MAX_TIME = 30.0  # s
+#: The tail grid ends where the bound T2 proves the peak, at most at `TAIL_MAX_TIME`.
+TAIL_MAX_TIME = 300.0  # s
+#: Overshoots (in units of the steady state) below this may be missed (the tail bound stops there).
+PEAK_TOLERANCE = 1e-6
+#: Fixed-point iterations of the tail time (T3).
+TAIL_ITERATIONS = 8
 NEWTON_STEPS = 8
 _SERIES = 1e-3  # |kappa^2| t^2 below which E_c, E_s use their series
 
@@ -56,7 +79,7 @@ def _modal(factor, t):
 
 
 def _term(alpha, beta, factor, basis):
-    """(y, dy/dt, d2y/dt2) of the step response of (alpha s + beta)/(s^2 + b s + c) from `_modal` values."""
+    """(y, dy/dt, d2y/dt2) of the step response of (alpha s + beta)/(s^2 + b s + c) from `_modal` values (T1)."""
     b, c = factor
     sigma = b / 2
     e_c, e_s, k2 = basis
@@ -67,12 +90,17 @@ def _term(alpha, beta, factor, basis):
 
 
 class StepOutput:
-    """Closed-form step response of one output (per unit steer) from its numerator cubic and the modes."""
+    """Closed-form step response of one output (per unit steer) from its partial fractions and the modes."""
 
-    def __init__(self, numerator, yaw, roll):
+    def __init__(self, fractions, yaw, roll):
         self.yaw, self.roll = yaw, roll
-        self.alpha1, self.beta1, self.alpha2, self.beta2 = partial_fractions(numerator, yaw, roll)
+        self.alpha1, self.beta1, self.alpha2, self.beta2 = fractions
         self.steady = self.beta1 / yaw[1] + self.beta2 / roll[1]
+
+    @classmethod
+    def of(cls, numerator, yaw, roll) -> StepOutput:
+        """The output with transfer function N(s) / (q_y q_r), N = (n3, n2, n1, n0)."""
+        return cls(partial_fractions(numerator, yaw, roll), yaw, roll)
 
     def basis(self, t):
         """The modal functions of both factors at t (shared by every output with the same modes)."""
@@ -85,6 +113,28 @@ class StepOutput:
         b = _term(self.alpha2, self.beta2, self.roll, roll_basis)
         return tuple((x + y) / self.steady for x, y in zip(a, b))
 
+    def tail_terms(self):
+        """Per mode (|A_i|, |B_i|, 1/|kappa_i|, |rho_i|) of the tail bound T2."""
+        terms = []
+        for alpha, beta, factor in ((self.alpha1, self.beta1, self.yaw), (self.alpha2, self.beta2, self.roll)):
+            b, c = factor
+            kappa = ca.sqrt(ca.fabs(c - b**2 / 4))
+            rate = ca.fmax(-max_real_part(factor), 1e-12)
+            a_i = ca.fabs(beta / (c * self.steady))
+            b_i = ca.fabs((alpha - beta * b / (2 * c)) / self.steady)
+            terms.append((a_i, b_i, 1 / ca.fmax(kappa, 1e-300), rate))
+        return terms
+
+    def tail_bound(self, T) -> Expr:
+        """S(T) of T2: sup over t >= T of |y(t)/y_ss - 1| is at most this."""
+        return sum(ca.exp(-term[3] * T) * _bracket(term, T) for term in self.tail_terms())
+
+
+def _bracket(term, T):
+    """C_i(T) = |A_i| + |B_i| min(1/|kappa_i|, max(T, 1/|rho_i|)) of T2 (nondecreasing in T)."""
+    a_i, b_i, inverse_kappa, rate = term
+    return a_i + b_i * ca.fmin(inverse_kappa, ca.fmax(T, 1 / rate))
+
 
 def _slowest_decay(yaw, roll):
     """Smallest decay rate -Re(lambda) over the roots of both factors [1/s]."""
@@ -92,21 +142,39 @@ def _slowest_decay(yaw, roll):
 
 
 def time_grid(yaw, roll) -> tuple[list, Expr]:
-    """Search grid t_1..t_N (uniform, ending at `TIME_CONSTANTS` slowest time constants) and its step."""
+    """First search grid t_1..t_N (uniform, ending at `TIME_CONSTANTS` slowest time constants) and its step."""
     end = ca.fmin(TIME_CONSTANTS / ca.fmax(_slowest_decay(yaw, roll), 1e-6), MAX_TIME)
     h = end / GRID_POINTS
     return [h * k for k in range(1, GRID_POINTS + 1)], h
 
 
-def peak(output: StepOutput, grid, values, h) -> tuple[Expr, Expr]:
-    """(peak time [s], overshoot [-]) of the global maximum of y/y_ss (see the module docstring).
+def tail_time(outputs, margins, start) -> Expr:
+    """T* >= start with S(T*) <= margin for every output (T3; capped at `TAIL_MAX_TIME`)."""
+    needs = [(term, margin) for output, margin in zip(outputs, margins) for term in output.tail_terms()]
+    T = start
+    for _ in range(TAIL_ITERATIONS):
+        required = start
+        for term, margin in needs:
+            rate = term[3]
+            ratio = 2 * _bracket(term, T) / margin  # each of the two modes at most margin / 2
+            required = ca.fmax(required, ca.log(ca.fmax(ratio, 1)) / rate)
+        T = ca.fmin(required, TAIL_MAX_TIME)
+    return T
 
-    ``values`` are y/y_ss on ``grid``.
-    """
+
+def best_on(grid, values, h):
+    """(t, y, h) of the largest value on a grid (the first one of equal values)."""
     best_t, best_y = grid[0], values[0]
     for t, y in zip(grid[1:], values[1:]):
         better = y > best_y
         best_t, best_y = ca.if_else(better, t, best_t), ca.if_else(better, y, best_y)
+    return best_t, best_y, h
+
+
+def refine_peak(output: StepOutput, best, proven) -> tuple[Expr, Expr]:
+    """(peak time [s], overshoot [-]) from the best grid point (t, y, h): safeguarded Newton on dy/dt = 0
+    within t +- h (T4); NaN where the tail bound is not ``proven``."""
+    best_t, _, h = best
     lo, hi = best_t - h, best_t + h
     t = best_t
     for _ in range(NEWTON_STEPS):
@@ -114,8 +182,8 @@ def peak(output: StepOutput, grid, values, h) -> tuple[Expr, Expr]:
         step = ca.if_else(d2y < 0, dy / d2y, -h / 4 * ca.sign(dy))  # climb when not concave
         t = ca.fmin(ca.fmax(t - step, lo), hi)
     y = output.normalised(t)[0]
-    exceeds = y > 1
-    return ca.if_else(exceeds, t, ca.inf), ca.fmax(y - 1, 0)
+    peak_time = ca.if_else(y > 1, t, ca.inf)
+    return ca.if_else(proven, peak_time, math.nan), ca.if_else(proven, ca.fmax(y - 1, 0), math.nan)
 
 
 def crossing_time(output: StepOutput, grid, values, level: float) -> Expr:
@@ -143,20 +211,49 @@ def numerator(v, d, speed, row: int) -> tuple[Expr, Expr, Expr, Expr]:
     return tuple(ca.mtimes(ca.mtimes(C[row, :], adjugate[k]), B) for k in range(4))
 
 
+def global_peaks(outputs: list[StepOutput]) -> tuple[list[tuple[Expr, Expr]], Expr, tuple]:
+    """Proven global peaks of outputs sharing the same modes (T2-T4).
+
+    Returns
+    -------
+    (peaks, proven, grids)
+        ``peaks[k]`` = (peak time [s], overshoot [-]) of ``outputs[k]``; ``proven`` 1 where the tail
+        bound holds for every output (else the peaks are NaN); ``grids`` = (times, values per output) of
+        both search grids, in time order (for the 90 % crossing).
+    """
+    yaw, roll = outputs[0].yaw, outputs[0].roll
+    grid, h = time_grid(yaw, roll)
+    bases = [outputs[0].basis(t) for t in grid]
+    values = [[o.normalised(t, b)[0] for t, b in zip(grid, bases)] for o in outputs]
+    first = [best_on(grid, v, h) for v in values]
+    margins = [ca.fmax(best[1] - 1, PEAK_TOLERANCE) for best in first]
+    start = grid[-1]
+    end = tail_time(outputs, margins, start)
+    tail_h = (end - start) / TAIL_GRID_POINTS
+    tail = [start + tail_h * k for k in range(1, TAIL_GRID_POINTS + 1)]
+    tail_bases = [outputs[0].basis(t) for t in tail]
+    tail_values = [[o.normalised(t, b)[0] for t, b in zip(tail, tail_bases)] for o in outputs]
+    proven = ca.SX(1)
+    for output, margin in zip(outputs, margins):
+        proven = ca.logic_and(proven, output.tail_bound(end) <= margin * (1 + 1e-9))
+    peaks = []
+    for output, best, v in zip(outputs, first, tail_values):
+        late = best_on(tail, v, tail_h)
+        better = late[1] > best[1]
+        chosen = tuple(ca.if_else(better, x, y) for x, y in zip(late, best))
+        peaks.append(refine_peak(output, chosen, proven))
+    return peaks, proven, (grid + tail, [a + b for a, b in zip(values, tail_values)])
+
+
 @memoised_by_identity
 def step_metrics(v, d, speed) -> dict[str, Expr]:
     """Yaw-rate response time, peak time, overshoot and roll-angle overshoot (SX), memoised per (v, d, V)."""
     factors = mode_factors(v, d, speed)
-    yaw_rate = StepOutput(numerator(v, d, speed, 0), factors.yaw, factors.roll)
-    roll = StepOutput(numerator(v, d, speed, 2), factors.yaw, factors.roll)
-    grid, h = time_grid(factors.yaw, factors.roll)
-    bases = [yaw_rate.basis(t) for t in grid]
-    yaw_values = [yaw_rate.normalised(t, basis)[0] for t, basis in zip(grid, bases)]
-    roll_values = [roll.normalised(t, basis)[0] for t, basis in zip(grid, bases)]
-    peak_time, overshoot = peak(yaw_rate, grid, yaw_values, h)
-    _, roll_overshoot = peak(roll, grid, roll_values, h)
+    yaw_rate = StepOutput.of(numerator(v, d, speed, 0), factors.yaw, factors.roll)
+    roll = StepOutput.of(numerator(v, d, speed, 2), factors.yaw, factors.roll)
+    ((peak_time, overshoot), (_, roll_overshoot)), _, (times, (yaw_values, _)) = global_peaks([yaw_rate, roll])
     return {
-        "yaw_rate_response_time": crossing_time(yaw_rate, grid, yaw_values, 0.9),
+        "yaw_rate_response_time": crossing_time(yaw_rate, times, yaw_values, 0.9),
         "yaw_rate_peak_time": peak_time,
         "yaw_rate_overshoot": overshoot,
         "roll_angle_overshoot": roll_overshoot,

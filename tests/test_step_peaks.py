@@ -1,0 +1,109 @@
+"""Global step-response peaks (docs/transient.md T2-T4): a constructed late maximum, and python-control
+as an independent reference on random realistic cars."""
+
+from __future__ import annotations
+
+import math
+from functools import cache
+
+import casadi as ca
+import control
+import numpy as np
+import pytest
+from conftest import random_cars
+from hypothesis import HealthCheck, assume, given, settings
+
+import rolldesign as rd
+from rolldesign.model import step
+
+
+@cache
+def _peaks_function():
+    """(fractions of two outputs, yaw factor, roll factor) -> (peak time, overshoot) of each, proven, and
+    the first grid's best value (what a fixed window of `step.TIME_CONSTANTS` slowest time constants finds)."""
+    x = ca.SX.sym("x", 12)
+    yaw, roll = (x[8], x[9]), (x[10], x[11])
+    outputs = [step.StepOutput(tuple(x[4 * k + i] for i in range(4)), yaw, roll) for k in range(2)]
+    peaks, proven, _ = step.global_peaks(outputs)
+    grid, h = step.time_grid(yaw, roll)
+    windowed = step.best_on(grid, [outputs[0].normalised(t)[0] for t in grid], h)[1] - 1
+    return ca.Function("peaks", [x], [ca.vertcat(*peaks[0], *peaks[1], proven, windowed)])
+
+
+def _reference(system, t_end, points=4001):
+    """(peak time, overshoot) of a SISO system's unit step from python-control (dense, then refined)."""
+    T = np.linspace(0.0, t_end, points)
+    steady = float(control.dcgain(system))
+    y = control.step_response(system, T).outputs / steady
+    k = int(np.argmax(y))
+    T2 = np.linspace(T[max(k - 1, 0)], T[min(k + 1, points - 1)], 401)
+    sys_ss = control.ss(system)
+    x0 = control.step_response(sys_ss, T[: max(k - 1, 0) + 1], return_x=True).states[:, -1]
+    y2 = control.forced_response(sys_ss, T2 - T2[0], np.ones_like(T2), X0=x0).outputs / steady
+    i = int(np.argmax(y2))
+    return (T2[i] if y2[i] > 1 else math.inf), max(y2[i] - 1, 0.0)
+
+
+def test_a_late_global_maximum_from_constructed_modal_coefficients_is_found_and_proven():
+    # fast mode s^2 + 12 s + 40 (zeta 0.95, tiny early overshoot) carries the steady state; a slow mode
+    # s^2 + 0.8 s + 0.1825 (sigma 0.4, kappa 0.15) adds -5 E_s(t): the response undershoots, creeps back and
+    # overshoots only after 20 s, later than 7 slowest time constants (17.5 s)
+    b1, c1, b2, c2 = 12.0, 40.0, 0.8, 0.1825
+    fractions = [0.0, c1, -5.0, 0.0]  # alpha1, beta1, alpha2, beta2
+    values = np.array(_peaks_function()(fractions + fractions + [b1, c1, b2, c2])).ravel()
+    peak_time, overshoot, _, _, proven, windowed = values
+    # independent: the transfer function c1/(s^2 + b1 s + c1) - 5 s/(s^2 + b2 s + c2) in python-control
+    numerator = np.polyadd(np.polymul([c1], [1, b2, c2]), np.polymul([-5.0, 0.0], [1, b1, c1]))
+    system = control.tf(numerator, np.polymul([1, b1, c1], [1, b2, c2]))
+    ref_time, ref_overshoot = _reference(system, 80.0)
+    assert proven == 1.0
+    assert ref_time > 7 / 0.4 and ref_overshoot > 5e-4
+    assert peak_time == pytest.approx(ref_time, abs=2e-3)
+    assert overshoot == pytest.approx(ref_overshoot, rel=1e-8)
+    assert windowed < 0.2 * ref_overshoot  # the fixed window misses it (what step.py did before)
+
+
+def test_a_response_without_overshoot_has_zero_overshoot_and_an_infinite_peak_time():
+    # two over-damped first-order-like modes: y = 1 - (fast and slow decaying exponentials), never above 1
+    fractions = [0.0, 8.0, 0.0, 0.5]
+    values = np.array(_peaks_function()(fractions + fractions + [6.0, 8.0, 1.5, 0.5])).ravel()
+    assert values[0] == math.inf and values[1] == 0.0 and values[4] == 1.0
+
+
+def _car_speeds():
+    @given(random_cars())
+    @settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+    def collect(car):
+        vehicle, design = car
+        assume(rd.evaluate(vehicle, design, 20.0, metrics=["effective_roll_stiffness"])["roll_stable"] == 1.0)
+        found.append(car)
+
+    found: list = []
+    collect()
+    return found
+
+
+@pytest.fixture(scope="module")
+def cars():
+    return _car_speeds()
+
+
+def test_step_peaks_agree_with_python_control_on_random_cars(cars):
+    compared = 0
+    for vehicle, design in cars:
+        for V in (15.0, 28.0, 40.0):
+            m = rd.evaluate(vehicle, design, V)
+            if not (m["modes_converged"] and m["directionally_stable"] and m["step_peaks_proven"]):
+                continue
+            ss = rd.state_space(vehicle, design, V)
+            decay = -np.linalg.eigvals(ss.A).real.max()
+            for row, name in ((0, "yaw_rate_overshoot"), (2, "roll_angle_overshoot")):
+                system = control.ss(ss.A, ss.B, ss.C[row : row + 1], ss.D[row : row + 1])
+                ref_time, ref_overshoot = _reference(system, min(40 / decay, 600.0))
+                assert m[name] == pytest.approx(ref_overshoot, abs=1e-7), (name, V)
+                if row == 0 and ref_overshoot > 1e-4:
+                    assert m["yaw_rate_peak_time"] == pytest.approx(ref_time, rel=1e-3, abs=1e-3)
+                if ref_overshoot == 0.0:
+                    assert m[name] < step.PEAK_TOLERANCE
+            compared += 1
+    assert compared >= 6
