@@ -243,7 +243,9 @@ class SteadyState:
         return cornering.side_slip_angle(self.v, self.d, speed, self.a_y, self.rear_slip_angle)
 
     def equivalent_cornering_stiffness(self, axle: str) -> Expr:
-        """K_eq(a_y) = [K(F_z,static - Delta W a_y) + K(F_z,static + Delta W a_y)] / 2 per tyre [N/rad] (section 9)."""
+        """K_eq(a_y) = [K(F_in) + K(F_out)] / 2 per tyre [N/rad]: section 9's mean cornering stiffness of the
+        axle's two tyres, at the loads they carry (`tyre.axle_contact_loads`, docs/tyres.md (T2): section 4's
+        F_z,static -/+ Delta W a_y before wheel lift, then ~0 and 2 F_z,static)."""
         return axle_state(self.v, self.d, self.t, axle, self.a_y).stiffness() / 2
 
     @cached_property

@@ -424,14 +424,14 @@ _TYRE_REGISTRY: tuple[Metric, ...] = (
         "equivalent_cornering_stiffness_front",
         "N/rad",
         "kN/rad",
-        "front K_eq(a_y) per tyre: mean K of the two loaded tyres",
+        "front K_eq(a_y) per tyre: mean K of its two tyres at their loads (past lift 0 and 2 F_s)",
         lambda v, d, V, a, s: s.equivalent_cornering_stiffness("front"),
     ),
     _t(
         "equivalent_cornering_stiffness_rear",
         "N/rad",
         "kN/rad",
-        "rear K_eq(a_y) per tyre: mean K of the two loaded tyres",
+        "rear K_eq(a_y) per tyre: mean K of its two tyres at their loads (past lift 0 and 2 F_s)",
         lambda v, d, V, a, s: s.equivalent_cornering_stiffness("rear"),
     ),
     _t(

@@ -38,7 +38,7 @@ def contact_load(load, static_load) -> Expr:
 
 
 def _positive_part(x, width) -> Expr:
-    """Smooth max(x, 0): (x + sqrt(x^2 + width^2)) / 2."""
+    """Smooth max(x, 0): p_w(x) = (x + sqrt(x^2 + w^2)) / 2, w = ``width`` (docs/tyres.md (T1))."""
     return (x + ca.sqrt(x**2 + width**2)) / 2
 
 
@@ -48,9 +48,11 @@ def axle_contact_loads(static_load, inner_load, outer_load) -> tuple[Expr, Expr]
     Section 4 gives F_static -/+ Delta W a_y; once Delta W a_y exceeds the static load the inner tyre
     has lifted and the outer one carries the whole axle, 2 F_static. With x = Delta W a_y / F_static the
     transfer is saturated smoothly and oddly, sat(x) = x - p(x - 1) + p(-x - 1), p a smooth positive part
-    of width 1e-3, so the loads F_static (1 -/+ sat(x)) sum to 2 F_static, equal section 4's to ~1e-7
-    before lift and have the same derivative at a_y = 0 to ~1e-7. The roll moment the lifted axle can
-    no longer carry is not moved to the other axle (section 4 has no such term).
+    of width 1e-3 (docs/tyres.md (T1), (T2)), so the loads F_static (1 -/+ sat(x)) sum to 2 F_static and
+    differ from section 4's by F_static [p(x - 1) - p(-x - 1)]: less than 2.5e-7 F_static / (1 - |x|)
+    before lift, 5e-4 F_static at lift; their derivative at a_y = 0 is section 4's times 1 - 5e-7. The
+    roll moment the lifted axle can no longer carry is not moved to the other axle (section 4 has no
+    such term).
     """
     x = (outer_load - inner_load) / (2 * static_load)
     saturated = x - _positive_part(x - 1, LOAD_SMOOTHING) + _positive_part(-x - 1, LOAD_SMOOTHING)
