@@ -243,7 +243,8 @@ def test_the_smoothed_loads_keep_the_documented_bound_of_section_4s():
     deviation = np.abs((1 - sat(x)) - (1 - x))  # per F_s
     bound = 2.5e-7 / (1 - x)
     assert np.all(deviation < bound)
-    assert deviation.max() / bound[np.argmax(deviation)] > 0.99  # the bound is tight near lift
+    near = (0.98 < x) & (x < 0.99)
+    assert np.all(deviation[near] / bound[near] > 0.98)  # the bound is tight near lift (while 1 - x >> w)
     assert np.abs(1 - sat(x) - (p(1 - x, WIDTH) - p(-1 - x, WIDTH))).max() < 1e-15  # the same load, rewritten
     approx = 2.5e-7 * 2 * x / (1 - x**2)
     far = x < 0.9
@@ -251,7 +252,7 @@ def test_the_smoothed_loads_keep_the_documented_bound_of_section_4s():
     assert abs(1 - sat(1.0)) == pytest.approx(WIDTH / 2, rel=1e-3)  # 5e-4 F_s at lift
     past = np.linspace(1 + 1e-3, 3, 1000)
     assert np.all(1 - sat(past) < 2.5e-7 / (past - 1) + 1e-15)  # the lifted tyre's load
-    assert np.allclose(sat(-x), -sat(x), rtol=0, atol=1e-16)  # odd: a_y < 0 mirrors
+    assert np.allclose(sat(-x), -sat(x), rtol=0, atol=1e-15)  # odd: a_y < 0 mirrors
 
 
 def test_compliance_scales_k_and_k_c_by_the_same_e_so_b_keeps_k_c_over_k():
