@@ -11,9 +11,10 @@ import argparse
 import json
 import os
 import sys
+import warnings
 from collections.abc import Sequence
 
-from .errors import InputError, RolldesignError, one_line
+from .errors import InputError, RolldesignError, RolldesignWarning, one_line
 
 # The model (CasADi, pint, matplotlib) is imported when the parser is built and the commands run,
 # inside `main`'s error handling, so a Ctrl-C while it loads exits 130 with one line like any other.
@@ -198,10 +199,17 @@ def build_parser() -> argparse.ArgumentParser:
         description="Design a car's roll behaviour (Abe ch. 6 model).",
         epilog="exit status: 0 success, 1 study not solved or internal error, 2 bad input, 130 interrupted",
     )
+    from . import __version__
+
+    parser.add_argument("--version", action="version", version=f"rolldesign {__version__}")
     parser.add_argument("--debug", action="store_true", help="show the traceback of any error (for bug reports)")
-    # `--debug` is also accepted after the command; SUPPRESS keeps the global value when it is not given there
+    parser.add_argument(
+        "--quiet", action="store_true", help="no warnings (implausible values, ignored study entries) on stderr"
+    )
+    # `--debug` and `--quiet` are also accepted after the command; SUPPRESS keeps the global value when not given there
     debug = argparse.ArgumentParser(add_help=False)
     debug.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
+    debug.add_argument("--quiet", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
     # what every command on one car takes: the car file and a speed (and, for steady-state ones, an a_y)
     car = argparse.ArgumentParser(add_help=False)
     car.add_argument("file", help="TOML file with [vehicle], [design] and optionally [tyre]")
@@ -293,7 +301,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     name = f"rolldesign {args.command}"
     try:
-        return args.run(args)
+        with warnings.catch_warnings():
+            _show_warnings(name, quiet=args.quiet)
+            _check_speed(args)
+            return args.run(args)
     except RolldesignError as exc:
         if args.debug:
             raise
@@ -319,6 +330,35 @@ def main(argv: Sequence[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 1
+
+
+def _show_warnings(name: str, quiet: bool) -> None:
+    """Inside `warnings.catch_warnings`: each `RolldesignWarning` as one line on stderr (none if ``quiet``)."""
+    warnings.simplefilter("ignore" if quiet else "default", RolldesignWarning)
+    default = warnings.showwarning
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if issubclass(category, RolldesignWarning):
+            print(f"{name}: warning: {one_line(message)}", file=sys.stderr)
+        else:
+            default(message, category, filename, lineno, file, line)
+
+    warnings.showwarning = show
+
+
+def _check_speed(args: argparse.Namespace) -> None:
+    """A `PlausibilityWarning` for a ``--speed`` outside the road-car range (a bad one is the command's error)."""
+    if getattr(args, "speed", None) is None:
+        return
+    from .plausibility import warn_if_implausible
+    from .units import to_si
+
+    try:
+        speed = to_si(args.speed, "m/s", "--speed")
+    except InputError:
+        return
+    if speed > 0:  # not > 0 is the command's error
+        warn_if_implausible("speed", speed, "m/s", "--speed")
 
 
 def run() -> None:

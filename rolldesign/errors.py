@@ -38,6 +38,23 @@ class ConvergenceError(RolldesignError, RuntimeError):
     """A numerical solve of the nonlinear steady state did not converge (reported, never a silent NaN)."""
 
 
+class RolldesignWarning(UserWarning):
+    """Base class of every warning rolldesign issues: the input is accepted, but probably not what was meant.
+
+    The CLI prints each as one line on stderr (``--quiet`` silences them); a script can silence or
+    escalate them with the `warnings` module (``warnings.simplefilter("error", RolldesignWarning)``).
+    """
+
+
+class PlausibilityWarning(RolldesignWarning):
+    """A value outside the usual range of a road car, most often a unit slip (`rolldesign.plausibility`)."""
+
+
+class StudyWarning(RolldesignWarning):
+    """A study that is valid but probably not what was meant (a speed that is ignored, a baseline outside
+    its bounds)."""
+
+
 def suggest(name: object, valid: Iterable[str]) -> str:
     """' (did you mean 'x'?)' for the valid name nearest to ``name``, or a list of the valid names.
 

@@ -11,6 +11,7 @@ from typing import Any, TypeVar
 
 from .errors import InputError, suggest
 from .params import Design, Tyre, TyreModel, Vehicle, checked_value, is_required
+from .plausibility import check_fields
 
 T = TypeVar("T", Vehicle, Design)
 
@@ -33,8 +34,20 @@ def build(cls: type[T], table: Any, where: str) -> T:
     check_keys(table, cls.field_names(), f"[{where}]")
     required = [f for f in cls.field_names() if f not in table and is_required(cls, f)]
     if required:
-        raise InputError(f"[{where}] is missing {required[0]!r} ({cls.field_info(required[0])['description']})")
+        count = "" if len(required) == 1 else f"{len(required)} keys: "
+        raise InputError(f"[{where}] is missing {count}{missing_keys(cls, required)}")
     return cls(**table)
+
+
+def missing_keys(cls: type, names: list[str]) -> str:
+    """``'mass' (total vehicle mass m), 'cg_height' (...)``: every missing key with its description."""
+    return ", ".join(f"{name!r} ({cls.field_info(name)['description']})" for name in names)
+
+
+def warn_implausible(obj: Vehicle | Design | Tyre, section: str, names: Iterable[str] | None = None) -> None:
+    """`rolldesign.plausibility` remarks on the fields ``names`` (default: all) of a car read from a file."""
+    names = obj.field_names() if names is None else names
+    check_fields({n: getattr(obj, n) for n in names}, {n: obj.field_info(n)["unit"] for n in names}, section)
 
 
 AXLES = ("front", "rear")
@@ -65,10 +78,14 @@ def build_tyres(table: Any) -> TyreModel:
         }
         missing = [name for name in names if name not in merged and is_required(Tyre, name)]
         if missing:
+            if len(missing) == 1:
+                description = Tyre.field_info(missing[0])["description"]
+                raise InputError(f"[tyre] is missing {missing[0]!r} for the {axle} axle ({description})")
             raise InputError(
-                f"[tyre] is missing {missing[0]!r} for the {axle} axle ({Tyre.field_info(missing[0])['description']})"
+                f"[tyre] is missing {len(missing)} keys for the {axle} axle: {missing_keys(Tyre, missing)}"
             )
         axles[axle] = Tyre(**merged)
+        warn_implausible(axles[axle], f"tyre.{axle}", [n for n in names if n in merged])
     return TyreModel(**axles)
 
 
@@ -107,7 +124,9 @@ def read_toml(path: str | Path) -> dict[str, Any]:
     try:
         raw = path.read_bytes()
     except FileNotFoundError:
-        raise InputError(f"{path}: no such file") from None
+        resolved = path.resolve()
+        shown = "" if str(resolved) == str(path) else f" ({resolved})"
+        raise InputError(f"{path}: no such file{shown}") from None
     except IsADirectoryError:
         raise InputError(f"{path}: is a directory, expected a TOML file") from None
     except OSError as exc:
@@ -138,9 +157,12 @@ def vehicle_and_design(data: Mapping[str, Any], source: str) -> tuple[Vehicle, D
             raise InputError(f"{source}: missing table [{table}]")
     try:
         vehicle = build(Vehicle, data["vehicle"], "vehicle")
+        design = build(Design, data["design"], "design")
+        warn_implausible(vehicle, f"{source}: vehicle")
+        warn_implausible(design, f"{source}: design")
         if "tyre" in data:
             vehicle = vehicle.replace(tyre=build_tyres(data["tyre"]))
-        return vehicle, build(Design, data["design"], "design")
+        return vehicle, design
     except InputError as exc:
         raise InputError(f"{source}: {exc}") from None
 
@@ -168,6 +190,7 @@ def car_of(data: Mapping[str, Any], source: str, base: Path | None = None) -> tu
             design = build(Design, {**design.to_dict(), **data["design"]}, "design")
         except InputError as exc:
             raise InputError(f"{source}: {exc}") from None
+        warn_implausible(design, f"{source}: design", [n for n in data["design"] if n in Design.field_names()])
     return vehicle, design
 
 

@@ -164,8 +164,9 @@ class _Validated:
             given = set(names[: len(args)]) | set(kwargs)
             missing = [n for n in names if n not in given and is_required(cls, n)]
             if missing and len(args) <= len(names):
-                info = cls.field_info(missing[0]) if missing[0] in cls.field_names() else {"description": ""}
-                raise InputError(f"{section}: missing field {missing[0]!r} ({info['description']})")
+                listed = ", ".join(f"{n!r} ({cls.field_info(n)['description']})" for n in missing)
+                plural = f"{len(missing)} fields: " if len(missing) > 1 else "field "
+                raise InputError(f"{section}: missing {plural}{listed}")
         return super().__new__(cls)
 
     def __post_init__(self) -> None:

@@ -6,7 +6,11 @@ import math
 from collections.abc import Mapping
 from functools import cache
 
-from .model.metrics import FLAGS, METRICS, MODE_METRICS, TYRE_METRICS
+import casadi as ca
+
+from .model.metrics import FLAGS, METRICS, MODE_METRICS, TYRE_METRICS, expressions
+from .model.registry import registry
+from .model.symbols import symbols
 from .units import convert
 
 
@@ -27,14 +31,42 @@ def format_number(value: float) -> str:
     return f"{value:.4g}" if abs(value) < 1e5 else f"{value:.4e}"
 
 
-def metric_rows(result: Mapping[str, float]) -> list[tuple[str, str, str, str]]:
-    """(name, value, display unit, description) for every metric in ``result``."""
+def metric_rows(result: Mapping[str, float], read_at: bool = False) -> list[tuple[str, ...]]:
+    """(name, value, display unit, description) for every metric in ``result``; with ``read_at`` (a car
+    with load-sensitive tyres) also where each value is read (`read_at_label`), before the description."""
     rows = []
     for name, metric in (METRICS | TYRE_METRICS).items():
         if name in result:
             shown = display_value(result[name], metric.unit, metric.display)
-            rows.append((name, format_number(shown), metric.display, metric.description))
+            where = (read_at_label(name),) if read_at else ()
+            rows.append((name, format_number(shown), metric.display, *where, metric.description))
     return rows
+
+
+#: What the labels of `read_at_label` mean (printed under the table of a car with load-sensitive tyres).
+READ_AT = {
+    "a_y": "local value of the steady state at the given a_y (load-sensitive tyres, docs/tyres.md)",
+    "linear": "the linear car: linearisation at the static tyre loads (a_y = 0), whatever a_y is given",
+    "limit": "the tyres' steady-state limit (independent of a_y and speed)",
+}
+
+
+@cache
+def read_at_label(name: str) -> str:
+    """Where a metric of a load-sensitive car is read: ``"a_y"``, ``"linear"``, ``"limit"`` (`READ_AT`), or
+    ``""`` for one that does not involve the tyres at all (roll geometry, roll stiffness)."""
+    metric = registry("load_sensitive")[name]
+    if metric.needs_lateral_acceleration:
+        return "a_y"
+    if metric.tyre:
+        return "limit"
+    v = symbols().vehicle
+    tyre_fields = [getattr(v, f"{q}_{axle}") for q in _TYRE_FIELDS for axle in ("front", "rear")]
+    expression = expressions("load_sensitive")[name]
+    return "linear" if any(ca.depends_on(expression, sym) for sym in tyre_fields) else ""
+
+
+_TYRE_FIELDS = ("cornering_stiffness", "camber_stiffness", "compliance_steer")
 
 
 def format_table(rows: list[tuple[str, ...]], header: tuple[str, ...] | None = None) -> str:
@@ -49,7 +81,14 @@ def metrics_report(result: Mapping[str, float], speed: float, lateral_accelerati
     """The table `rolldesign evaluate` prints."""
     a_y = convert(lateral_acceleration, "m/s**2", "g")
     head = f"at V = {convert(speed, 'm/s', 'km/h'):.4g} km/h, a_y = {a_y:.3g} g"
-    text = [head, format_table(metric_rows(result), ("metric", "value", "unit", "meaning"))]
+    tyres = "lateral_acceleration_limit" in result
+    header = ("metric", "value", "unit", *(("read at",) if tyres else ()), "meaning")
+    text = [head, format_table(metric_rows(result, read_at=tyres), header)]
+    if tyres:
+        text.append("read at: " + "; ".join(f"{label} = {meaning}" for label, meaning in READ_AT.items()))
+    flags = [(flag, format_number(float(result[flag])), meaning) for flag, meaning in FLAGS.items() if flag in result]
+    if flags:
+        text.append("\n" + format_table(flags, ("flag", "value", "meaning (1 = true)")))
     for axle in ("front", "rear"):
         if result.get(f"wheel_lift_{axle}"):
             text.append(

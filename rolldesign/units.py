@@ -5,6 +5,9 @@ Two conventions differ from pint's defaults, because they are what a chassis eng
 - ``g`` standing alone is standard gravity (9.80665 m/s²), never the gram: "0.5 g", "4 deg/g".
 - ``Hz`` is cycles per second, so "1.1 Hz" converts to 2π·1.1 rad/s for an angular frequency
   (pint's plain ``Hz`` is 1/s and would silently drop the 2π).
+
+And the compact spellings of `ALIASES` ("Nm", "Nms", "Nmm", "kph", "kmh", with SI prefixes: "kNm")
+are pint unit definitions.
 """
 
 from __future__ import annotations
@@ -27,10 +30,40 @@ def _engineering_units(text: str) -> str:
     return _STANDALONE_HZ.sub(lambda m: f"({m.group(1) or ''}cycle/s)", text)
 
 
+#: Compact spellings engineers type, fed to pint as unit definitions (symbol -> (pint name, definition)).
+#: pint's SI prefixes then apply to them too ("65 kNm/rad"). A symbol pint already reads with the same
+#: meaning is left to pint; one it reads differently ("Nm" is pint's number-metre, "Nms" its plural)
+#: is redefined.
+ALIASES: dict[str, tuple[str, str]] = {
+    "Nm": ("newton_metre", "newton * meter"),  # torque, roll stiffness: "1135 Nm/deg", "65 kNm/rad"
+    "Nms": ("newton_metre_second", "newton * meter * second"),  # roll damping: "6000 Nms/rad"
+    "Nmm": ("newton_millimetre", "newton * millimeter"),  # "1.1e6 Nmm/rad"
+    "kph": ("kilometre_per_hour", "kilometer / hour"),  # speed: "100 kph"
+    "kmh": ("kilometre_per_hour_", "kilometer / hour"),  # "100 kmh"
+}
+
+
+def _define_aliases(units: pint.UnitRegistry) -> None:
+    for symbol, (name, definition) in ALIASES.items():
+        wanted = units.Quantity(1.0, definition)
+        try:
+            known = units.Quantity(1.0, symbol)
+            if known.dimensionality == wanted.dimensionality and math.isclose(
+                known.to(wanted.units).magnitude, 1.0, rel_tol=1e-12
+            ):
+                continue
+        except pint.errors.UndefinedUnitError:
+            pass
+        units.define(f"{name} = {definition} = {symbol}")
+
+
 @lru_cache(maxsize=1)
 def registry() -> pint.UnitRegistry:
-    """The one unit registry of rolldesign (standalone ``g`` = standard gravity, ``Hz`` = cycle/s)."""
-    return pint.UnitRegistry(preprocessors=[_engineering_units], autoconvert_offset_to_baseunit=True)
+    """The one unit registry of rolldesign (standalone ``g`` = standard gravity, ``Hz`` = cycle/s,
+    the compact spellings of `ALIASES`)."""
+    units = pint.UnitRegistry(preprocessors=[_engineering_units], autoconvert_offset_to_baseunit=True)
+    _define_aliases(units)
+    return units
 
 
 def _describe(unit: str) -> str:

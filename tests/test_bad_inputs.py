@@ -110,10 +110,11 @@ CAR_CASES = [
         r"sprung_mass = 1600: expected at mo",
     ),
     ("gravity", car("[vehicle]", "[vehicle]\ngravity = 0"), r"vehicle\.gravity = 0: expected a value > 0"),
+    # 2 x 2.5 kN*m/rad: plausible per axle (no warning line), below m_S g h_s = 6.0 kN*m/rad
     (
         "roll unstable",
-        car('roll_stiffness_front = "65 kN*m/rad"', 'roll_stiffness_front = "1 kN*m/rad"').replace(
-            'roll_stiffness_rear = "35 kN*m/rad"', 'roll_stiffness_rear = "1 kN*m/rad"'
+        car('roll_stiffness_front = "65 kN*m/rad"', 'roll_stiffness_front = "2.5 kN*m/rad"').replace(
+            'roll_stiffness_rear = "35 kN*m/rad"', 'roll_stiffness_rear = "2.5 kN*m/rad"'
         ),
         r"statically unstable in roll: K_phi - m_S g h_s = -?[\d.e+]+ N\*m/rad, expected > 0",
     ),
@@ -234,7 +235,7 @@ STUDY_CASES = [
     (
         "min > max",
         STUDY + '[[constraint]]\nmetric = "roll_gradient"\nmin = "5 deg/g"\nmax = "3 deg/g"\n',
-        r"constraint #1 \(roll_gradient\): min = [\d.e-]+ > max = [\d.e-]+ \(SI\): expected min <= max",
+        r"constraint #1 \(roll_gradient\): min = '5 deg/g' > max = '3 deg/g': expected min <= max",
     ),
     ("no bound", STUDY + '[[constraint]]\nmetric = "roll_gradient"\n', r"constraint #1 \(roll_gradient\): give min"),
     (
@@ -379,7 +380,7 @@ API_CASES = [
     ("complex", lambda: VEHICLE.replace(cg_height=1j), r"vehicle\.cg_height = 1j: expected a number"),
     ("replace typo", lambda: DESIGN.replace(roll_stifness_front=1), r"design: unknown field 'roll_stifness_front' \(d"),
     ("unknown field", lambda: rd.Design(**DESIGN.to_dict(), camber_front=1), r"design: unknown field 'camber_front'"),
-    ("missing field", lambda: rd.Vehicle(mass=1500), r"vehicle: missing field 'sprung_mass' \(sprung \(body\) mass"),
+    ("missing field", lambda: rd.Vehicle(mass=1500), r"vehicle: missing 13 fields: 'sprung_mass' .*'roll_damping'"),
     ("tyre type", lambda: VEHICLE.replace(tyre="pacejka"), r"vehicle\.tyre = 'pacejka': expected a TyreModel or None"),
     ("load type", lambda: rd.load(None), r"path = None: expected the path of a TOML file"),
     ("load_study type", lambda: load_study(3), r"path = 3: expected the path of a TOML file"),

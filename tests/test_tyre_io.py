@@ -72,7 +72,7 @@ friction_load_sensitivity = "12 %"
         ("[tyre]\npeak_friction = 1.0", "[tyre] is missing 'stiffness_peak_load' for the front axle"),
         (
             "[tyre.rear]\npeak_friction = 1.0\nstiffness_peak_load = 7000",
-            "[tyre] is missing 'peak_friction' for the front axle",
+            "[tyre] is missing 2 keys for the front axle: 'peak_friction' (peak friction",
         ),
     ],
 )

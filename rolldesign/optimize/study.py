@@ -7,16 +7,18 @@ from a TOML file (`load_study`) are the same object. See the README ("Design stu
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..errors import InputError, suggest
+from ..errors import InputError, StudyWarning, suggest
 from ..files import car_of, check_keys, read_toml
 from ..model.metrics import METRICS, TYRE_METRICS, metric_info, registry, tyre_kind
 from ..params import Design, Vehicle, car_field_info
-from ..units import shown, to_si
+from ..plausibility import warn_if_implausible
+from ..units import convert, shown, to_si
 
 #: Every metric name of every tyre model kind (a study checks its car's kind in `Study`).
 KNOWN_METRICS = {**METRICS, **TYRE_METRICS}
@@ -127,6 +129,14 @@ def _metric_and_point(metric: str, speed: object, lateral_acceleration: object, 
     )
     if info.needs_speed and point_speed is None:
         raise InputError(f'{where}: metric {metric!r} depends on speed: give speed = (e.g. "100 km/h")')
+    if point_speed is not None and not info.needs_speed:
+        warnings.warn(
+            f"{where}: speed = {shown(speed, point_speed)} is ignored: {metric!r} does not depend on speed",
+            StudyWarning,
+            stacklevel=2,
+        )
+    elif point_speed is not None:
+        warn_if_implausible("speed", point_speed, "m/s", f"{where}.speed")
     if info.needs_lateral_acceleration and a_y is None:
         raise InputError(
             f'{where}: metric {metric!r} is read at a lateral acceleration: give lateral_acceleration = (e.g. "0.5 g")'
@@ -183,6 +193,7 @@ class Constraint(_ReadAtPoint):
     def __post_init__(self) -> None:
         self._resolve_point(self.where)
         unit = metric_info(self.metric).unit or ""
+        written = {"min": self.min, "max": self.max}
         for bound in ("min", "max"):
             value = getattr(self, bound)
             if value is not None:
@@ -190,9 +201,8 @@ class Constraint(_ReadAtPoint):
         if self.min is None and self.max is None:
             raise InputError(f"{self.where} ({self.metric}): give min, max or both")
         if self.min is not None and self.max is not None and self.min > self.max:
-            raise InputError(
-                f"{self.where} ({self.metric}): min = {self.min:g} > max = {self.max:g} (SI): expected min <= max"
-            )
+            low, high = shown(written["min"], self.min), shown(written["max"], self.max)
+            raise InputError(f"{self.where} ({self.metric}): min = {low} > max = {high}: expected min <= max")
 
 
 @dataclass(frozen=True)
@@ -260,6 +270,8 @@ class Study:
                 f"variables: {sorted(derived)[0]!r} and {sorted(direct)[0]!r} both set the roll stiffnesses; "
                 "use either front/rear or total/split"
             )
+        for variable in self.variables:
+            _warn_baseline_outside(variable, baseline_value(variable.name, self.vehicle, self.design))
         available = registry(tyre_kind(self.vehicle))
         for item in (*self.targets, *self.constraints, self.objective):
             if item.metric is not None and item.metric not in available:
@@ -278,6 +290,23 @@ class Study:
         import dataclasses
 
         return dataclasses.replace(self, **changes)
+
+
+def _warn_baseline_outside(variable: Variable, baseline: float) -> None:
+    """A `StudyWarning` when the baseline of ``variable`` lies outside its bounds (the optimiser starts at
+    the nearest bound; the change penalty still measures from the baseline)."""
+    if variable.lower <= baseline <= variable.upper:
+        return
+    unit, display, _ = variable_units(variable.name)
+    show = lambda x: f"{convert(x, unit or 'dimensionless', display or 'dimensionless'):.4g}"  # noqa: E731
+    suffix = f" {display}" if display else ""
+    nearest = "lower" if baseline < variable.lower else "upper"
+    warnings.warn(
+        f"variables.{variable.name} = [{show(variable.lower)}, {show(variable.upper)}]{suffix}: the baseline "
+        f"{show(baseline)}{suffix} is outside the bounds; the optimiser starts from the {nearest} bound",
+        StudyWarning,
+        stacklevel=3,
+    )
 
 
 def _table(value: Any, where: str) -> Mapping[str, Any]:
