@@ -163,7 +163,57 @@ def cars():
     }
 
 
-CARS = cars()
+def random_cars(count: int, seed: int = 19):
+    """Random road cars with random tyres (numpy, seeded), as in test_tyre's hypothesis strategy."""
+    rng = np.random.default_rng(seed)
+    out = {}
+    vehicle, design = rd.load(SEDAN_TYRES)
+    u = lambda lo, hi: float(rng.uniform(lo, hi))  # noqa: E731
+    while len(out) < count:
+        mass, lf, lr = u(900, 2500), u(0.9, 1.7), u(0.9, 1.7)
+        g_l = mass * 9.81 / (2 * (lf + lr))
+        tyre = lambda load: rd.Tyre(  # noqa: E731
+            peak_friction=u(0.6, 1.4),
+            stiffness_peak_load=load * u(0.8, 4.0),
+            friction_load_sensitivity=u(0, 0.4),
+            shape_factor=u(1.1, 1.9),
+        )
+        car = (
+            vehicle.replace(
+                mass=mass,
+                sprung_mass=mass * u(0.75, 0.95),
+                cg_to_front_axle=lf,
+                cg_to_rear_axle=lr,
+                cg_height=u(0.35, 0.8),
+                track_front=u(1.3, 1.8),
+                track_rear=u(1.3, 1.8),
+                cornering_stiffness_front=u(3e4, 1.2e5),
+                cornering_stiffness_rear=u(3e4, 1.2e5),
+                camber_stiffness_front=u(0, 1e4),
+                camber_stiffness_rear=u(0, 1e4),
+                compliance_steer_front=u(0, 4e-6),
+                compliance_steer_rear=u(0, 4e-6),
+                tyre=rd.TyreModel(tyre(g_l * lr), tyre(g_l * lf)),
+            ),
+            design.replace(
+                roll_stiffness_front=u(2e4, 1.5e5),
+                roll_stiffness_rear=u(2e4, 1.5e5),
+                roll_centre_height_front=u(-0.05, 0.2),
+                roll_centre_height_rear=u(-0.05, 0.25),
+                camber_rate_front=u(-1, 1),
+                camber_rate_rear=u(-1, 1),
+                roll_steer_front=u(-0.15, 0.15),
+                roll_steer_rear=u(-0.15, 0.15),
+            ),
+        )
+        if rd.evaluate(*car, 30.0, metrics=["effective_roll_stiffness"])["effective_roll_stiffness"] > 0.05 * (
+            car[1].roll_stiffness_total
+        ):
+            out[f"random {len(out)}"] = car
+    return out
+
+
+CARS = cars() | random_cars(6)
 
 
 @pytest.fixture(scope="module")
