@@ -8,8 +8,9 @@ from functools import cache
 
 import casadi as ca
 
-from .model.metrics import FLAGS, METRICS, MODE_METRICS, TYRE_METRICS, expressions
-from .model.registry import registry
+from .model.compiled import expressions, registry
+from .model.flags import FLAGS
+from .model.registry import METRICS, MODE_METRICS, TYRE_METRICS
 from .model.symbols import symbols
 from .units import convert
 

@@ -9,8 +9,8 @@ import pytest
 from conftest import SEDAN, SEDAN_TYRES
 
 import rolldesign as rd
+from rolldesign import Constraint, Study, Target, Variable
 from rolldesign.cli import main
-from rolldesign.optimize import Constraint, Study, Target, Variable
 from rolldesign.plausibility import RANGES, plausibility_message
 from rolldesign.units import to_si
 
