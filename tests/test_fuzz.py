@@ -108,12 +108,13 @@ def _cli_exits_0_or_2_with_one_line(path: Path) -> None:
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         code = main(["evaluate", str(path), "--speed", "20"])
     assert code in (0, 2), err.getvalue()
+    # implausible but admissible values (a 9 m wheelbase) give warning lines, one line each, before any error
+    lines = [line for line in err.getvalue().splitlines() if not line.startswith("rolldesign evaluate: warning: ")]
     if code == 2:
-        lines = err.getvalue().splitlines()
         assert len(lines) == 1 and lines[0].startswith("rolldesign evaluate: error: "), err.getvalue()
         assert out.getvalue() == ""
     else:
-        assert err.getvalue() == ""
+        assert lines == [], err.getvalue()
 
 
 @SETTINGS
