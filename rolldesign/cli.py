@@ -51,7 +51,13 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
     study = load_study(path)
     folder = output_folder(args.out) if args.out else None
     result = optimize(
-        study, starts=args.starts, seed=args.seed, verbose=args.verbose, workers=args.workers, method=args.method
+        study,
+        starts=args.starts,
+        seed=args.seed,
+        verbose=args.verbose,
+        workers=args.workers,
+        method=args.method,
+        progress=False if args.quiet else None,  # a bar of the starts on a terminal
     )
     data = result.to_dict(timing=False)  # byte-identical output for the same study
     if folder is not None:
@@ -205,7 +211,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"rolldesign {__version__}")
     parser.add_argument("--debug", action="store_true", help="show the traceback of any error (for bug reports)")
     parser.add_argument(
-        "--quiet", action="store_true", help="no warnings (implausible values, ignored study entries) on stderr"
+        "--quiet",
+        action="store_true",
+        help="no warnings (implausible values, ignored study entries) and no progress bar on stderr",
     )
     # `--debug` and `--quiet` are also accepted after the command; SUPPRESS keeps the global value when not given there
     debug = argparse.ArgumentParser(add_help=False)

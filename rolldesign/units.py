@@ -12,6 +12,7 @@ are pint unit definitions.
 
 from __future__ import annotations
 
+import logging
 import math
 import numbers
 import re
@@ -54,7 +55,13 @@ def _define_aliases(units: pint.UnitRegistry) -> None:
                 continue
         except pint.errors.UndefinedUnitError:
             pass
-        units.define(f"{name} = {definition} = {symbol}")
+        pint_log = logging.getLogger("pint")  # pint logs a redefinition of a symbol it knew (Nm): wanted here
+        level = pint_log.level
+        pint_log.setLevel(logging.ERROR)
+        try:
+            units.define(f"{name} = {definition} = {symbol}")
+        finally:
+            pint_log.setLevel(level)
 
 
 @lru_cache(maxsize=1)

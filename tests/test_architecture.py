@@ -26,7 +26,7 @@ MAX_LINES = 400
 #: compiled evaluation. A module not matched here (a new one) is held to the cycle rule and the
 #: explicit rules below only; give it its layer here.
 LAYERS = (
-    ("base", ("errors", "units", "interrupts", "output", "vectorize")),
+    ("base", ("errors", "units", "interrupts", "output", "progress", "vectorize")),
     ("inputs", ("params", "plausibility", "files", "suspension", "suspension.*")),
     ("equations", ("model.*",)),
     (

@@ -6,7 +6,7 @@ import math
 import warnings
 
 import pytest
-from conftest import SEDAN, SEDAN_TYRES
+from conftest import DEFAULT_STUDY, SEDAN, SEDAN_TYRES
 
 import rolldesign as rd
 from rolldesign import Constraint, Study, Target, Variable
@@ -157,3 +157,22 @@ def test_evaluate_table_labels_local_and_linear_values_with_tyres(capsys):
     assert rows["damping_ratio"].split()[2] == "linear"  # no display unit: the label is the third column
     assert label("lateral_acceleration_limit") == "limit"
     assert rows["steady_state_exists"].split()[1] == "1" and rows["wheel_lift_front"].split()[1] == "0"
+
+
+# --- progress bars -----------------------------------------------------------------------------------------
+
+
+def test_progress_bars_are_tqdm_and_quiet_when_stderr_is_not_a_terminal(sedan, capsys):
+    from rolldesign.optimization import load_study
+
+    study = load_study(DEFAULT_STUDY)
+    quiet = rd.optimize(study, starts=3, seed=1)  # stderr captured: not a terminal, no bar
+    assert capsys.readouterr().err == ""
+    shown = rd.optimize(study, starts=3, seed=1, progress=True)
+    err = capsys.readouterr().err
+    assert "starts" in err and "/3 " in err  # tqdm bar of 3 starts (leave=False clears it at the end)
+    assert shown.design == quiet.design  # the bar changes nothing
+    seen = []
+    rd.sweep(*sedan, 30.0, {"roll_steer_rear": [0.0, 0.1]}, progress=lambda done, total: seen.append((done, total)))
+    rd.sweep(*sedan, 30.0, {"roll_steer_rear": [0.0, 0.1]}, progress=True)
+    assert seen == [(2, 2)] and "sweep" in capsys.readouterr().err

@@ -8,7 +8,6 @@ replayed with numpy (`rolldesign.vectorize`), about 10^7 designs/s for the stead
 from __future__ import annotations
 
 import math
-import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
@@ -20,6 +19,7 @@ from ..model.evaluation import evaluate
 from ..model.flags import FLAGS
 from ..model.guards import operating_point
 from ..params import Design, Vehicle, car_field_info
+from ..progress import counter, progress_bar
 from ..units import to_si
 
 
@@ -40,13 +40,8 @@ class Sweep:
     lateral_acceleration: float
 
 
-def _progress_bar(done: int, total: int) -> None:
-    width = 30
-    filled = int(width * done / total)
-    sys.stderr.write(f"\rsweep [{'#' * filled}{'.' * (width - filled)}] {done}/{total}")
-    if done == total:
-        sys.stderr.write("\n")
-    sys.stderr.flush()
+#: Grids of more points than this draw a progress bar by default (where someone watches).
+BAR_FROM = 1_000_000
 
 
 def sweep(
@@ -71,8 +66,9 @@ def sweep(
     metrics
         Names to keep (default: all).
     progress
-        True draws a progress bar on stderr; a callable gets (points done, total). Default: a bar
-        only for grids of more than a million points.
+        True draws a progress bar (tqdm, `rolldesign.progress`); False none; a callable gets (points
+        done, total). Default: a bar for grids of more than a million points, where stderr is a
+        terminal or in a notebook.
     """
     speed, a_y = operating_point(speed, lateral_acceleration)
     vehicle_fields, design_fields = Vehicle.field_names(), Design.field_names()
@@ -94,8 +90,12 @@ def sweep(
     }
     swept_vehicle = vehicle.replace(**{n: m for n, m in mesh.items() if n in vehicle_fields})
     swept_design = design.replace(**{n: m for n, m in mesh.items() if n in design_fields})
-    report = _progress_bar if progress is True or (progress is None and total > 1_000_000) else progress or None
-    result = evaluate(swept_vehicle, swept_design, speed, a_y, metrics=metrics, progress=report)
+    if callable(progress):
+        result = evaluate(swept_vehicle, swept_design, speed, a_y, metrics=metrics, progress=progress)
+    else:
+        show = bool(progress) if progress is not None else (None if total > BAR_FROM else False)
+        with progress_bar(total, "sweep", show) as bar:
+            result = evaluate(swept_vehicle, swept_design, speed, a_y, metrics=metrics, progress=counter(bar))
     names = [n for n in result if n not in FLAGS]
     stable = np.broadcast_to(result["roll_stable"], shape) > 0
     return Sweep(axes, {n: np.broadcast_to(result[n], shape) for n in names}, stable, speed, a_y)

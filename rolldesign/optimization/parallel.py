@@ -11,7 +11,7 @@ import os
 import signal
 import threading
 from collections.abc import Iterator
-from concurrent.futures import Executor
+from concurrent.futures import Executor, as_completed
 from contextlib import contextmanager
 
 import numpy as np
@@ -20,13 +20,19 @@ from ..errors import InputError
 from ..params import whole_number
 
 
-def in_chunks(executor: Executor, task, common, items: list, workers: int) -> list:
+def in_chunks(executor: Executor, task, common, items: list, workers: int, done=None) -> list:
     """``task(common, chunk)`` over contiguous chunks of ``items`` on ``executor`` (two chunks per worker);
-    the results concatenated in the order of ``items``. Pending chunks are cancelled on an error or Ctrl-C."""
+    the results concatenated in the order of ``items``. Pending chunks are cancelled on an error or Ctrl-C.
+    ``done(n)``, if given, is called as each chunk of ``n`` items finishes (a progress bar)."""
     count = min(len(items), 2 * max(1, workers))
     bounds = np.linspace(0, len(items), count + 1).round().astype(int)
     futures = [executor.submit(task, common, items[a:b]) for a, b in zip(bounds[:-1], bounds[1:])]
+    sizes = {future: int(b - a) for future, a, b in zip(futures, bounds[:-1], bounds[1:])}
     try:
+        if done is not None:
+            for future in as_completed(futures):
+                future.result()  # an error stops here
+                done(sizes[future])
         return [value for future in futures for value in future.result()]
     except BaseException:
         for future in futures:

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from ..progress import progress_bar
 from .result import Result
 from .solve import optimize
 from .study import KNOWN_METRICS, Constraint, Objective, Study
@@ -55,7 +56,12 @@ def _value(result: Result, objective: Objective) -> float:
 
 
 def pareto(
-    study: Study, first: str | Objective, second: str | Objective, points: int = 11, warm_start: bool = True
+    study: Study,
+    first: str | Objective,
+    second: str | Objective,
+    points: int = 11,
+    warm_start: bool = True,
+    progress: bool | None = None,
 ) -> ParetoFront:
     """The Pareto front of two metrics over the study's variables and constraints.
 
@@ -70,6 +76,9 @@ def pareto(
         Number of points on the front, including both ends.
     warm_start
         Start each point from the previous one (continuation along the front).
+    progress
+        A progress bar of the points (tqdm): True always, False never, None (default) where stderr
+        is a terminal or in a notebook.
 
     The ends are the optima of each metric alone; in between, the first metric is optimised with the
     second constrained to evenly spaced levels between its values at the two ends.
@@ -81,26 +90,31 @@ def pareto(
         if objective.metric is None or objective.metric not in KNOWN_METRICS:
             raise InputError(f"pareto: unknown metric {objective.metric!r}")
     base = study.replace(targets=(), objective=_regularised(first))
-    alone_first = optimize(base)
-    alone_second = optimize(base.replace(objective=_regularised(second)))
-    for end, name in ((alone_first, first.metric), (alone_second, second.metric)):
-        if not end.success:
-            raise InputError(f"pareto: optimising {name} alone fails ({end.status}): {end.message}")
-    levels = np.linspace(_value(alone_first, second), _value(alone_second, second), points)
-    results = [alone_first]
-    previous = alone_first
-    for level in levels[1:-1]:
-        bound = {"min": level} if second.sense == "maximize" else {"max": level}
-        epsilon = Constraint(
-            second.metric, speed=second.speed, lateral_acceleration=second.lateral_acceleration, **bound
-        )
-        result = optimize(
-            base.replace(constraints=(*study.constraints, epsilon)), initial=previous if warm_start else None
-        )
-        results.append(result)
-        if result.success:
-            previous = result
-    results.append(alone_second)
+    with progress_bar(points, "front", progress) as bar:
+        alone_first = optimize(base, progress=False)
+        alone_second = optimize(base.replace(objective=_regularised(second)), progress=False)
+        bar.update(2)
+        for end, name in ((alone_first, first.metric), (alone_second, second.metric)):
+            if not end.success:
+                raise InputError(f"pareto: optimising {name} alone fails ({end.status}): {end.message}")
+        levels = np.linspace(_value(alone_first, second), _value(alone_second, second), points)
+        results = [alone_first]
+        previous = alone_first
+        for level in levels[1:-1]:
+            bound = {"min": level} if second.sense == "maximize" else {"max": level}
+            epsilon = Constraint(
+                second.metric, speed=second.speed, lateral_acceleration=second.lateral_acceleration, **bound
+            )
+            result = optimize(
+                base.replace(constraints=(*study.constraints, epsilon)),
+                initial=previous if warm_start else None,
+                progress=False,
+            )
+            results.append(result)
+            bar.update(1)
+            if result.success:
+                previous = result
+        results.append(alone_second)
     return ParetoFront(
         first,
         second,

@@ -18,6 +18,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..params import whole_number
+from ..progress import progress_bar
 from . import feasibility
 from .encoding import numbers_of, scaled, structure_of
 from .outcome import result_of
@@ -38,6 +39,7 @@ def optimize(
     workers: int = 1,
     executor: Executor | None = None,
     method: str = "ipopt",
+    progress: bool | None = None,
 ) -> Result:
     """Solve a design study with IPOPT.
 
@@ -70,6 +72,9 @@ def optimize(
         converge, or its answer fails the independent re-evaluation, IPOPT solves from the same start,
         so the answer is never less right, only sometimes slower (the load-sensitive study, conflicting
         constraints). ``Result.solver`` says which solver's answer it is.
+    progress
+        A progress bar of the starts (tqdm, `rolldesign.progress`): True always, False never, None
+        (default) for several starts where stderr is a terminal or in a notebook.
 
     Returns
     -------
@@ -88,13 +93,15 @@ def optimize(
         points += list(latin_hypercube(starts - 1, len(study.variables), seed))
     check_parallel(workers, executor)
     task = (study, method)
-    if executor is not None and len(points) > 1:
-        runs = in_chunks(executor, _solve_points, task, points, size_of(executor, workers))
-    elif workers > 1 and len(points) > 1:
-        with process_pool(workers) as pool:
-            runs = in_chunks(pool, _solve_points, task, points, workers)
-    else:
-        runs = _solve_points(task, points, verbose)
+    show = progress if progress is not None else (None if len(points) > 1 and not verbose else False)
+    with progress_bar(len(points), "starts", show) as bar:
+        if executor is not None and len(points) > 1:
+            runs = in_chunks(executor, _solve_points, task, points, size_of(executor, workers), bar.update)
+        elif workers > 1 and len(points) > 1:
+            with process_pool(workers) as pool:
+                runs = in_chunks(pool, _solve_points, task, points, workers, bar.update)
+        else:
+            runs = _solve_points(task, points, verbose, bar.update)
     good = [run for run, ok in runs if ok]
     best = min(good or [run for run, _ in runs], key=lambda r: r.objective if math.isfinite(r.objective) else math.inf)
     reached = sum(abs(r.objective - best.objective) <= 1e-6 * max(1.0, abs(best.objective)) for r in good)
@@ -114,7 +121,7 @@ def optimize(
 
 
 def _solve_points(
-    task: tuple[Study, str], points: Sequence[np.ndarray], verbose: bool = False
+    task: tuple[Study, str], points: Sequence[np.ndarray], verbose: bool = False, done=None
 ) -> list[tuple[Solve, bool]]:
     """Solve a (study, method) from each starting point; each run with whether it is feasible on
     re-evaluation (an SQP answer that is not is solved again by IPOPT).
@@ -135,6 +142,8 @@ def _solve_points(
             run = fallback(run, run_ipopt(problem, numbers, z0, False))
             feasible = run.converged and feasibility.feasible(study, problem, numbers, run.z)
         runs.append((run, feasible))
+        if done is not None:
+            done(1)
     return runs
 
 
@@ -155,7 +164,8 @@ def optimize_many(
     executor
         A process-based `concurrent.futures.Executor` to solve on (see the module notes).
     **options
-        Passed to `optimize` for every study (``starts``, ``seed``, ``verbose``).
+        Passed to `optimize` for every study (``starts``, ``seed``, ``verbose``); ``progress`` draws
+        one bar over the studies (as in `optimize`; the studies' own starts draw none).
 
     Returns
     -------
@@ -167,16 +177,24 @@ def optimize_many(
     for i, study in enumerate(studies):
         if not isinstance(study, Study):
             raise InputError(f"studies[{i}]: expected a Study, got {type(study).__name__}")
-    if executor is None and (workers == 1 or len(studies) < 2):
-        return [optimize(study, **options) for study in studies]
-    if executor is not None:
-        return in_chunks(executor, _optimize_chunk, options, studies, size_of(executor, workers))
-    with process_pool(workers) as pool:
-        return in_chunks(pool, _optimize_chunk, options, studies, workers)
+    progress = options.pop("progress", None)
+    options["progress"] = False
+    with progress_bar(len(studies), "studies", progress if progress is not None or len(studies) > 1 else False) as bar:
+        if executor is None and (workers == 1 or len(studies) < 2):
+            return _optimize_chunk(options, studies, bar.update)
+        if executor is not None:
+            return in_chunks(executor, _optimize_chunk, options, studies, size_of(executor, workers), bar.update)
+        with process_pool(workers) as pool:
+            return in_chunks(pool, _optimize_chunk, options, studies, workers, bar.update)
 
 
-def _optimize_chunk(options: dict, studies: list[Study]) -> list[Result]:
-    return [optimize(study, **options) for study in studies]
+def _optimize_chunk(options: dict, studies: list[Study], done=None) -> list[Result]:
+    results = []
+    for study in studies:
+        results.append(optimize(study, **options))
+        if done is not None:
+            done(1)
+    return results
 
 
 __all__ = ["optimize", "optimize_many"]

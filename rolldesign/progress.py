@@ -1,0 +1,42 @@
+"""Progress bars for long work (sweeps, multi-start, Pareto fronts, batches of studies): tqdm on stderr.
+
+`tqdm.auto` draws a widget in a notebook (where ipywidgets is installed) and a text bar on a terminal.
+By default a bar is drawn only where someone watches: it stays quiet when stderr is not a terminal
+(a pipe, a log file, the tests), so redirected output holds no bar.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+
+def progress_bar(total: int, description: str, show: bool | None = None):
+    """A tqdm bar of ``total`` steps (a context manager; ``bar.update(n)`` after ``n`` more).
+
+    Parameters
+    ----------
+    total
+        Number of steps.
+    description
+        The bar's label (``"starts"``, ``"sweep"``).
+    show
+        True: always draw it; False: never; None: in a notebook, or where stderr is a terminal.
+    """
+    import sys
+
+    from tqdm.auto import tqdm
+
+    if show is None:
+        disable = None if tqdm.__module__ != "tqdm.notebook" else False  # None: tqdm's "not a terminal"
+    else:
+        disable = not show
+    return tqdm(total=total, desc=description, disable=disable, file=sys.stderr, leave=False, dynamic_ncols=True)
+
+
+def counter(bar) -> Callable[[int, int], None]:
+    """A ``progress(done, total)`` callback that moves ``bar`` to ``done``."""
+
+    def update(done: int, total: int) -> None:
+        bar.update(done - bar.n)
+
+    return update
