@@ -6,7 +6,7 @@ import math
 import warnings
 
 import pytest
-from conftest import DEFAULT_STUDY, SEDAN, SEDAN_TYRES
+from conftest import DEFAULT_STUDY, SEDAN, SEDAN_TYRES, STUDIES
 
 import rolldesign as rd
 from rolldesign import Constraint, Study, Target, Variable
@@ -176,3 +176,26 @@ def test_progress_bars_are_tqdm_and_quiet_when_stderr_is_not_a_terminal(sedan, c
     rd.sweep(*sedan, 30.0, {"roll_steer_rear": [0.0, 0.1]}, progress=lambda done, total: seen.append((done, total)))
     rd.sweep(*sedan, 30.0, {"roll_steer_rear": [0.0, 0.1]}, progress=True)
     assert seen == [(2, 2)] and "sweep" in capsys.readouterr().err
+
+
+# --- reads beyond the tyres' limit -------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("kind", ["target", "constraint"])
+def test_a_read_beyond_the_limit_is_said_so_not_invalid_number(kind):
+    from rolldesign.files import read_toml
+    from rolldesign.optimization.study import study_from_dict
+
+    data = read_toml(STUDIES / "roll_balance_tyres.toml")
+    if kind == "target":
+        data["target"][0]["lateral_acceleration"] = "1.2 g"
+    else:
+        data["constraint"][0]["lateral_acceleration"] = "1.2 g"
+    study = study_from_dict(data, str(STUDIES / "roll_balance_tyres.toml"), STUDIES)
+    result = rd.optimize(study)
+    assert not result.success
+    limit = rd.evaluate(study.vehicle, study.design, 30.0)["lateral_acceleration_limit"] / 9.80665
+    assert result.message.startswith(f"{kind} ") and "1.2 g is beyond the steady-state limit of " in result.message
+    assert f"{limit:.4g} g" in result.message  # the baseline's limit (the design shown may differ)
+    assert "Invalid_Number" not in result.message and "least-violation" not in result.message
+    assert "undefined   deg/g per" not in result.report()  # no derivative of an undefined value

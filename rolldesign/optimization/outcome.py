@@ -10,6 +10,7 @@ from . import feasibility
 from .elastic import elastic_design
 from .encoding import Numbers, decode, reads
 from .feasibility import CONSTRAINT_TOLERANCE, constraint_rows
+from .limits import beyond_limit
 from .messages import conflict_message, target_notes
 from .postoptimal import requirement_sensitivities, target_gradients
 from .problem import Problem
@@ -61,8 +62,11 @@ def result_of(
         for i, t in enumerate(study.targets)
     )
     success = run.converged and feasible
+    beyond = [] if success else beyond_limit(study, vehicle, design)
     if success:
         message = ""
+    elif beyond:
+        message = "; ".join(beyond)
     elif conflicts and elastic is not None:
         message = conflict_message(study, constraints, conflicts, z)
     elif run.status == "Invalid_Number_Detected" and iterate_feasible:

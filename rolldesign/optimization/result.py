@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass, field
 
 from ..model.registry import metric_info
@@ -259,6 +260,8 @@ class Result:
             rows = []
             for i, name, value in self.target_gradients:
                 target = self.targets[i]
+                if not (math.isfinite(value) and math.isfinite(target.achieved)):
+                    continue  # no derivative of a value that is undefined there (e.g. beyond the limit)
                 unit, display, _ = variable_units(name)
                 info = metric_info(target.metric)
                 shown = value * display_factor(info.unit, info.display) / display_factor(unit, display)
@@ -271,11 +274,12 @@ class Result:
                         f"{info.display or '-'} per {display}",
                     )
                 )
-            lines += [
-                "",
-                "How each variable moves each target at the returned design",
-                format_table(rows, ("target", "at", "variable", "derivative", "unit")),
-            ]
+            if rows:
+                lines += [
+                    "",
+                    "How each variable moves each target at the returned design",
+                    format_table(rows, ("target", "at", "variable", "derivative", "unit")),
+                ]
         costly = [r for r in self.requirement_sensitivities if abs(r.per_percent) > 1e-12][:6]
         if costly:
             rows = [(r.requirement, f"{r.per_percent:+.3g}") for r in costly]
