@@ -199,3 +199,30 @@ def test_a_read_beyond_the_limit_is_said_so_not_invalid_number(kind):
     assert f"{limit:.4g} g" in result.message  # the baseline's limit (the design shown may differ)
     assert "Invalid_Number" not in result.message and "least-violation" not in result.message
     assert "undefined   deg/g per" not in result.report()  # no derivative of an undefined value
+
+
+# --- a variable no requirement depends on ------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(("method", "starts"), [("ipopt", 1), ("ipopt", 4), ("sqp", 4)])
+def test_a_variable_without_effect_stays_at_its_baseline_and_the_report_says_why(sedan, method, starts):
+    vehicle, design = sedan  # linear tyres: the split does not act on understeer or damping (theory section 9)
+    variables = (
+        Variable("roll_stiffness_split", 0.4, 0.8),
+        Variable("roll_steer_rear", -0.1, 0.1),
+        Variable("roll_stiffness_total", "60 kNm/rad", "160 kNm/rad"),
+    )
+    targets = (Target("understeer_gradient", "3 deg/g"), Target("damping_ratio", 0.75, speed="100 km/h"))
+    study = Study(vehicle, design, variables, targets, objective=rd.Objective(change_weight=0.0))
+    result = rd.optimize(study, method=method, starts=starts, seed=2)
+    assert result.design.roll_stiffness_split == pytest.approx(design.roll_stiffness_split, rel=1e-12)
+    (note,) = [n for n in result.notes if "no effect" in n]
+    assert note.startswith("roll_stiffness_split has no effect") and "theory section 9" in note
+    assert "left at its baseline 65 %" in note
+    # the other variables act: they are not fixed, and the same study with tyres moves the split
+    assert not any(n.startswith(("roll_steer_rear", "roll_stiffness_total")) for n in result.notes)
+    tyred = study.replace(
+        vehicle=rd.load(SEDAN_TYRES)[0],
+        targets=(Target("understeer_gradient", "3 deg/g", lateral_acceleration="0.6 g"),),
+    )
+    assert not any("no effect" in n for n in rd.optimize(tyred).notes)

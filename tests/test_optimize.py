@@ -267,7 +267,8 @@ def test_a_study_beyond_the_reachable_limit_is_reported_not_raised():
     )
     result = optimize(study)
     assert not result.success
-    assert "validity guards" in result.message and "lateral-acceleration limit" in result.message
+    assert result.message.startswith("constraint understeer_gradient: lateral_acceleration = 0.99 g is beyond")
+    assert "the steady-state limit of" in result.message and "Invalid_Number" not in result.message
     row = result.constraints[0]
     assert math.isnan(row.value) and math.isnan(row.baseline) and not row.active
     assert result.to_dict()["constraints"][0]["value"] is None

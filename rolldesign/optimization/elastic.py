@@ -15,14 +15,15 @@ from .solvers import call_solver, snap
 def elastic_design(problem: Problem, numbers: Numbers, z0: np.ndarray) -> np.ndarray | None:
     """The design of least total (scaled) constraint violation; None if even that fails."""
     nc = problem.n_constraints
+    z0, lower, upper = numbers.bounds(z0)  # the variables no requirement depends on stay fixed
     x0 = np.concatenate([z0, np.zeros(2 * nc)])
     solver = problem.elastic_solver
     out, _ = call_solver(
         solver,
         x0=x0,
         p=numbers.p,
-        lbx=[0.0] * len(x0),
-        ubx=[1.0] * len(z0) + [math.inf] * 2 * nc,
+        lbx=[*lower, *[0.0] * 2 * nc],
+        ubx=[*upper, *[math.inf] * 2 * nc],
         lbg=numbers.lbg,
         ubg=numbers.ubg,
     )

@@ -16,6 +16,7 @@ import numpy as np
 from ..model.compiled import tyre_kind, tyre_values
 from ..model.symbols import design_values, vehicle_values
 from ..params import Design, Vehicle
+from .influence import no_effect_variables
 from .problem import Problem, Structure
 from .reevaluation import DEFAULT_SPEED, baseline_read
 from .study import OperatingPoint, Study, baseline_value
@@ -62,6 +63,16 @@ class Numbers:
     baseline_reads: list[float]
     target_scales: list[float]
     constraint_scales: list[float]
+    #: Variables no requirement depends on (`influence`): held at their start (the baseline).
+    fixed: tuple[int, ...] = ()
+
+    def bounds(self, z0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(start, lower, upper) of the scaled variables for a solve from ``z0``: [0, 1], the fixed ones
+        pinned to their start."""
+        z0, lower, upper = np.array(z0, dtype=float), np.zeros(len(z0)), np.ones(len(z0))
+        for i in self.fixed:
+            z0[i] = lower[i] = upper[i] = self.start[i]
+        return z0, lower, upper
 
 
 def numbers_of(study: Study, problem: Problem) -> Numbers:
@@ -97,7 +108,8 @@ def numbers_of(study: Study, problem: Problem) -> Numbers:
     guard_lower, guard_upper = problem.guard_bounds()
     lbg = [(-math.inf if c.min is None else c.min / s) for c, s in zip(study.constraints, c_scales)] + guard_lower
     ubg = [(math.inf if c.max is None else c.max / s) for c, s in zip(study.constraints, c_scales)] + guard_upper
-    return Numbers(p, lbg, ubg, start, baseline_reads, t_scales, c_scales)
+    fixed = no_effect_variables(problem, p, start)
+    return Numbers(p, lbg, ubg, start, baseline_reads, t_scales, c_scales, fixed)
 
 
 def decode(study: Study, problem: Problem, z: np.ndarray, numbers: Numbers) -> tuple[Vehicle, Design]:

@@ -88,7 +88,7 @@ def target_notes(
             "(1 + A'V^2)), so for a given car they cannot be set independently: they compete"
         )
     jac = np.asarray(problem.target_jacobian(z, numbers.p))
-    free = [i for i, zi in enumerate(z) if 1e-6 < zi < 1 - 1e-6]
+    free = [i for i, zi in enumerate(z) if 1e-6 < zi < 1 - 1e-6 and i not in numbers.fixed]
     if jac.size and len(study.targets) > 1:
         sv = np.linalg.svd(jac[:, free], compute_uv=False) if free else np.zeros(0)
         rank = int(np.sum(sv > 1e-6 * (sv.max() if sv.size else 1.0)))

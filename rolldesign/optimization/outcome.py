@@ -10,6 +10,7 @@ from . import feasibility
 from .elastic import elastic_design
 from .encoding import Numbers, decode, reads
 from .feasibility import CONSTRAINT_TOLERANCE, constraint_rows
+from .influence import no_effect_notes
 from .limits import beyond_limit
 from .messages import conflict_message, target_notes
 from .postoptimal import requirement_sensitivities, target_gradients
@@ -97,7 +98,7 @@ def result_of(
         message = f"IPOPT did not converge ({run.status}): the design shown is its last iterate, NOT an optimum"
     else:
         message = "IPOPT converged but a constraint fails on re-evaluation: the design is not feasible"
-    notes = target_notes(study, problem, numbers, z, targets)
+    notes = no_effect_notes(study, numbers.fixed) + target_notes(study, problem, numbers, z, targets)
     point = _report_point(study)
     before = _metrics_or_empty(study.vehicle, study.design, point)
     after = _metrics_or_empty(vehicle, design, point)

@@ -174,6 +174,9 @@ class Problem:
         self.target_jacobian = ca.Function(
             "target_jacobian", [z, P.vector], [ca.jacobian(ca.vertcat(*residuals), z) if residuals else ca.SX(0, n)]
         )
+        objective_read = [f - P["change_weight"] * ca.sumsqr(z - P["start"])] if structure.objective_metric else []
+        reads_scaled = ca.vertcat(*residuals, *g[:nc], *objective_read)  # every requirement, scaled
+        self.read_jacobian = ca.Function("read_jacobian", [z, P.vector], [ca.jacobian(reads_scaled, z)])
 
     def _car(self, z: ca.SX) -> tuple[ca.SX, ca.SX]:
         """Vehicle and design vectors as expressions of the scaled variables z."""

@@ -76,7 +76,8 @@ def run_sqp(problem: Problem, numbers: Numbers, z0: np.ndarray) -> Solve:
 
 
 def _arguments(numbers: Numbers, z0: np.ndarray) -> dict:
-    return {"x0": z0, "p": numbers.p, "lbx": 0.0, "ubx": 1.0, "lbg": numbers.lbg, "ubg": numbers.ubg}
+    z0, lower, upper = numbers.bounds(z0)
+    return {"x0": z0, "p": numbers.p, "lbx": lower, "ubx": upper, "lbg": numbers.lbg, "ubg": numbers.ubg}
 
 
 def _solve_of(solver, out: dict, elapsed: float) -> Solve:
