@@ -60,18 +60,21 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
         progress=False if args.quiet else None,  # a bar of the starts on a terminal
     )
     data = result.to_dict(timing=False)  # byte-identical output for the same study
+    written = []
     if folder is not None:
+        from .plots.comparison import save_comparison_figures
         from .plots.optimum import design_change_figure
 
         write_json(folder / "result.json", data)
         save_figure(design_change_figure(study, result), folder / "design_change.png", dpi=120)
+        written = [folder / "result.json", folder / "design_change.png", *save_comparison_figures(result, folder)]
     if args.json:
         print(json.dumps(data, indent=2, allow_nan=False))
     else:
         print(f"study: {path}")
         print(result.report())
-        if folder is not None:
-            print(f"\nwrote {folder / 'result.json'} and {folder / 'design_change.png'}")
+        if written:
+            print(f"\nwrote {', '.join(str(path) for path in written)}")
     return 0 if result.success else 1
 
 
@@ -89,11 +92,13 @@ def _cmd_sensitivity(args: argparse.Namespace) -> int:
     result = sensitivity(vehicle, design, args.speed, metrics=metrics, lateral_acceleration=args.lateral_acceleration)
     if folder is not None:
         write_json(folder / "sensitivity.json", result.to_dict())
-        save_figure(result.figure(metrics, top=args.top), folder / "sensitivity.png", dpi=120)
+        save_figure(
+            result.figure(metrics, top=args.top, parameters=args.parameters), folder / "sensitivity.png", dpi=120
+        )
     if args.json:
         print(json.dumps(result.to_dict(), indent=2))
     else:
-        print("\n\n".join(result.table(m, args.top) for m in metrics))
+        print("\n\n".join(result.table(m, args.top, args.parameters) for m in metrics))
         if folder is not None:
             print(f"\nwrote {folder / 'sensitivity.json'} and {folder / 'sensitivity.png'}")
     return 0
@@ -263,6 +268,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     se.add_argument("--metrics", help=f"comma-separated metrics (default: {','.join(DEFAULT_SENSITIVITY_METRICS)})")
     se.add_argument("--top", type=_whole_number(1), default=12, help="rows per metric (default 12)")
+    se.add_argument(
+        "--parameters",
+        choices=("design", "vehicle", "all"),
+        default="design",
+        help="which parameters to rank: the roll design (default), the fixed vehicle, or all",
+    )
     se.add_argument("--json", action="store_true", help="all derivatives and elasticities as JSON (SI)")
     se.add_argument("--out", metavar="DIR", help="write sensitivity.json and sensitivity.png to DIR")
     se.set_defaults(run=_cmd_sensitivity)

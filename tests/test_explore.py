@@ -59,7 +59,7 @@ def test_sensitivity_table_ranks_by_elasticity(sedan):
     ranked = s.ranked("understeer_gradient")
     magnitudes = [abs(e) for _, _, e in ranked]
     assert magnitudes == sorted(magnitudes, reverse=True)
-    assert "cornering_stiffness_front" in s.table("understeer_gradient").splitlines()[2]
+    assert "cornering_stiffness_front" in s.table("understeer_gradient", parameters="vehicle").splitlines()[2]
     with pytest.raises(rd.InputError, match="unknown metric 'understeer'"):
         sensitivity(*sedan, 20.0, metrics=["understeer"])
 

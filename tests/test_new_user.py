@@ -226,3 +226,84 @@ def test_a_variable_without_effect_stays_at_its_baseline_and_the_report_says_why
         targets=(Target("understeer_gradient", "3 deg/g", lateral_acceleration="0.6 g"),),
     )
     assert not any("no effect" in n for n in rd.optimize(tyred).notes)
+
+
+# --- figures -----------------------------------------------------------------------------------------------
+
+
+def test_sensitivity_ranks_design_parameters_by_default_with_engineering_units(sedan):
+    s = rd.sensitivity(*sedan, "100 km/h", metrics=["understeer_gradient", "damping_ratio"])
+    design = s.ranked("understeer_gradient")
+    assert design and all(name.startswith("design.") for name, _, _ in design)
+    vehicle = s.ranked("understeer_gradient", parameters="vehicle")
+    assert vehicle and all(name.startswith("vehicle.") for name, _, _ in vehicle)
+    assert len(s.ranked("understeer_gradient", parameters="all")) == len(design) + len(vehicle)
+    assert "vehicle.gravity" not in [name for name, _, _ in design]
+    with pytest.raises(rd.InputError, match="parameters = 'cars'"):
+        s.ranked("understeer_gradient", parameters="cars")
+    # the derivative in display units: deg/g per deg/deg = d(rad per m/s^2)/d(rad/rad) * g * 180/pi
+    j = s.parameters.index("design.roll_steer_rear")
+    expected = s.derivatives[0, j] * 9.80665 * 180 / math.pi
+    text = s.display_derivative("understeer_gradient", "design.roll_steer_rear")
+    assert text.endswith(" deg/g per deg/deg") and float(text.split()[0]) == pytest.approx(expected, rel=1e-3)
+    assert "design.roll_steer_rear" in s.table("understeer_gradient")
+
+
+def _legend_labels(fig) -> list[str]:
+    return [
+        t.get_text()
+        for legend in [*fig.legends, *(ax.get_legend() for ax in fig.axes)]
+        if legend
+        for t in legend.get_texts()
+    ]
+
+
+def test_sensitivity_figure_is_readable(sedan, tmp_path):
+    s = rd.sensitivity(
+        *sedan, "100 km/h", metrics=["understeer_gradient", "damping_ratio", "natural_frequency", "roll_gradient"]
+    )
+    fig = s.figure()
+    width, height = fig.get_size_inches() * 120
+    assert width <= 1800 and height <= 1400  # 2 x 2 panels, not one wide strip
+    labels = [t.get_text() for t in fig.axes[0].get_yticklabels()]
+    assert labels and all(label.startswith("design.") for label in labels)
+    texts = [t.get_text() for t in fig.axes[0].texts]
+    assert any("deg/g per" in text for text in texts)  # the engineering-unit derivative at each bar
+    assert len(fig.axes[0].get_xticks()) <= 7
+
+
+def test_linear_handling_diagram_has_one_legend_entry_per_line(sedan):
+    fig = rd.handling_diagram(*sedan, "100 km/h").figure()
+    labels = _legend_labels(fig)
+    assert len(labels) == 1 and labels[0].startswith("linear tyres (the linear model), A'l =")
+
+
+def test_design_change_names_an_infeasible_design_honestly_and_draws_two_sided_constraints(sedan):
+    from rolldesign.plots.optimum import design_change_figure
+
+    vehicle, design = sedan
+    study = Study(
+        vehicle,
+        design,
+        (Variable("roll_stiffness_total", "60 kNm/rad", "160 kNm/rad"), Variable("roll_steer_rear", -0.1, 0.1)),
+        constraints=(
+            Constraint("roll_gradient", min="2 deg/g", max="2.5 deg/g"),
+            Constraint("understeer_gradient", min="6 deg/g"),  # not reachable with these bounds
+        ),
+    )
+    result = rd.optimize(study)
+    assert not result.success
+    fig = design_change_figure(study, result)
+    assert "optimum" not in " ".join(_legend_labels(fig)) and "NOT optimal" in " ".join(_legend_labels(fig))
+    rows = [t.get_text() for t in fig.axes[1].get_yticklabels()]
+    assert any(row.startswith("2 <= roll_gradient <= 2.5 deg/g") for row in rows)
+    variables = [t.get_text() for t in fig.axes[0].get_yticklabels()]
+    assert variables[0].startswith("roll_stiffness_total [60, 160] kN*m/rad\n100 -> ")  # physical values
+    assert all(" -> " in row for row in rows)
+
+
+def test_optimize_out_writes_before_and_after_overlays(tmp_path, capsys):
+    assert main(["optimize", "--out", str(tmp_path)]) == 0
+    for name in ("design_change.png", "handling_comparison.png", "step_comparison.png", "yaw_gain_comparison.png"):
+        assert (tmp_path / name).stat().st_size > 10_000, name
+    assert "yaw_gain_comparison.png" in capsys.readouterr().out

@@ -13,6 +13,7 @@ from functools import cache
 import casadi as ca
 import numpy as np
 
+from ..errors import InputError
 from ..interrupts import deferred_interrupt
 from ..model.compiled import compiled_model, tyre_kind, tyre_values
 from ..model.evaluation import wanted_metrics
@@ -41,6 +42,10 @@ def _jacobian_function(kind: str, names: tuple[str, ...]) -> ca.Function:
         )
 
 
+#: Which parameters `Sensitivity.ranked` ranks: name -> prefixes of `PARAMETERS`.
+PARAMETER_GROUPS = {"design": ("design.",), "vehicle": ("vehicle.",), "all": ("design.", "vehicle.")}
+
+
 @dataclass(frozen=True)
 class Sensitivity:
     """Derivatives of metrics with respect to parameters at one operating point (SI)."""
@@ -61,35 +66,53 @@ class Sensitivity:
         e[:, self.parameter_values == 0] = 0.0
         return e
 
-    def ranked(self, metric: str, top: int | None = None) -> list[tuple[str, float, float]]:
-        """(parameter, derivative, elasticity) by decreasing |elasticity| (then |derivative|)."""
+    def ranked(self, metric: str, top: int | None = None, parameters: str = "design") -> list[tuple[str, float, float]]:
+        """(parameter, derivative, elasticity) by decreasing |elasticity| (then |derivative|).
+
+        ``parameters``: "design" (default: the roll design, what a study varies), "vehicle" (the fixed
+        car, e.g. mass, cornering stiffness, gravity) or "all". Parameters that do not move the metric
+        (derivative 0) are left out.
+        """
+        if parameters not in PARAMETER_GROUPS:
+            raise InputError(f"parameters = {parameters!r}: expected one of {', '.join(map(repr, PARAMETER_GROUPS))}")
+        prefixes = PARAMETER_GROUPS[parameters]
         i = self.metrics.index(metric)
         rows = list(zip(self.parameters, self.derivatives[i], self.elasticities[i]))
-        rows = [r for r in rows if r[1] != 0.0]
+        rows = [r for r in rows if r[1] != 0.0 and r[0].startswith(prefixes)]
         rows.sort(key=lambda r: (-abs(r[2]) if np.isfinite(r[2]) else 0.0, -abs(r[1])))
         return rows[:top]
 
-    def table(self, metric: str, top: int | None = 12) -> str:
-        """Ranked text table: elasticity and derivative in display units."""
+    def display_derivative(self, metric: str, parameter: str) -> str:
+        """d metric / d parameter in engineering units: ``"0.1234 deg/g per kN*m/rad"``."""
+        from ..model.registry import metric_info
+
+        info = metric_info(metric)
+        p = car_field_info(parameter.split(".", 1)[1])
+        derivative = self.derivatives[self.metrics.index(metric), self.parameters.index(parameter)]
+        shown = derivative * display_factor(info.unit, info.display) / display_factor(p["unit"], p["display"])
+        return f"{format_number(shown)} {info.display + ' ' if info.display else ''}per {p['display'] or '-'}"
+
+    def table(self, metric: str, top: int | None = 12, parameters: str = "design") -> str:
+        """Ranked text table (`ranked`): elasticity and the derivative in display units."""
         from ..model.registry import metric_info
 
         info = metric_info(metric)
         rows = []
-        for name, derivative, elasticity in self.ranked(metric, top):
-            p = car_field_info(name.split(".", 1)[1])
-            shown = derivative * display_factor(info.unit, info.display) / display_factor(p["unit"], p["display"])
-            rows.append(
-                (name, format_number(elasticity), format_number(shown), f"{info.display or '-'} per {p['display']}")
-            )
+        for name, _, elasticity in self.ranked(metric, top, parameters):
+            shown, unit = self.display_derivative(metric, name).split(" ", 1)
+            unit = f"- {unit}" if unit.startswith("per ") else unit
+            rows.append((name, format_number(elasticity), shown, unit))
         value = self.metric_values[self.metrics.index(metric)] * display_factor(info.unit, info.display)
         head = f"{metric} = {format_number(value)} {info.display}: {info.description}"
+        if not rows:
+            return head + f"\n(no {parameters} parameter moves it)"
         return head + "\n" + format_table(rows, ("parameter", "elasticity", "derivative", "unit"))
 
-    def figure(self, metrics: Sequence[str] | None = None, top: int = 10):
-        """Horizontal bars of the largest elasticities of each metric (`rolldesign.plots.sensitivity_figure`)."""
+    def figure(self, metrics: Sequence[str] | None = None, top: int = 10, parameters: str = "design"):
+        """Bars of the largest elasticities of each metric, with derivatives (`rolldesign.plots.sensitivity_figure`)."""
         from ..plots.elasticities import sensitivity_figure  # figures sit above the analyses
 
-        return sensitivity_figure(self, metrics, top)
+        return sensitivity_figure(self, metrics, top, parameters)
 
     def to_dict(self) -> dict:
         """{metric: {parameter: {"derivative": ..., "elasticity": ...}}} (SI, JSON-safe)."""

@@ -25,17 +25,20 @@ def handling_diagram_figure(diagram: HandlingDiagram):
     fig = Figure(figsize=(8.4, 4.8), layout="constrained")
     ax = fig.add_subplot()
     label = "load-sensitive tyres" if diagram.kind == "load_sensitive" else "linear tyres"
-    ax.plot(a_g, np.degrees(diagram.values["understeer_angle"]), color="C0", lw=2, label=label)
-    span = np.array([min(0.0, a_g.min()), max(0.0, a_g.max())])
     gradient = convert(diagram.linear_understeer_gradient, "rad/(m/s**2)", "deg/g")
-    ax.plot(
-        span,
-        np.degrees(diagram.linear_understeer_gradient * span * g),
-        color="0.4",
-        ls="--",
-        lw=1,
-        label=f"linear model, A'l = {gradient:.3g} deg/g",
-    )
+    linear = diagram.kind == "linear"  # then the curve is the linear model's line: one entry, not two
+    curve = f"{label} (the linear model), A'l = {gradient:.3g} deg/g" if linear else label
+    ax.plot(a_g, np.degrees(diagram.values["understeer_angle"]), color="C0", lw=2, label=curve)
+    span = np.array([min(0.0, a_g.min()), max(0.0, a_g.max())])
+    if not linear:
+        ax.plot(
+            span,
+            np.degrees(diagram.linear_understeer_gradient * span * g),
+            color="0.4",
+            ls="--",
+            lw=1,
+            label=f"linear model, A'l = {gradient:.3g} deg/g",
+        )
     if diagram.lateral_acceleration_limit is not None:
         limit = diagram.lateral_acceleration_limit / g
         saturates = (
@@ -48,7 +51,8 @@ def handling_diagram_figure(diagram: HandlingDiagram):
     ax.set_xlabel(axis_label("lateral acceleration $a_y$", "g"))
     ax.set_ylabel(axis_label(r"steer beyond Ackermann $\delta - l/R$", "deg"))
     speed = convert(diagram.speed, "m/s", "km/h")
-    ax.set_title(f"Handling diagram at V = {speed:.4g} km/h: {label} vs the linear model")
+    versus = "" if linear else " vs the linear model"
+    ax.set_title(f"Handling diagram at V = {speed:.4g} km/h: {label}{versus}")
     ax.grid(True, **GRID)
     outside_legend(ax)
     return fig

@@ -59,3 +59,12 @@ def figure_legend(fig, ax, **kwargs) -> None:
 def kmh(speed: float) -> str:
     """A speed [m/s] as shown in titles: ``"100 km/h"``."""
     return f"{speed * 3.6:.0f} km/h"
+
+
+def plain_log_ticks(axis) -> None:
+    """Tick labels of a log axis as plain numbers ("6", "0.2", "20"), not "6x10^0"."""
+    from matplotlib.ticker import FuncFormatter
+
+    plain = FuncFormatter(lambda value, _: f"{value:g}")
+    axis.set_major_formatter(plain)
+    axis.set_minor_formatter(FuncFormatter(lambda value, _: f"{value:g}" if f"{value:g}"[0] in "25" else ""))

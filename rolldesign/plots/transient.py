@@ -15,7 +15,7 @@ from ..analysis import transient
 from ..errors import TransientError
 from ..output import save_figure
 from ..params import Design, Vehicle
-from .style import GRID, axis_label, figure, figure_legend, kmh, outside_legend
+from .style import GRID, axis_label, figure, figure_legend, kmh, outside_legend, plain_log_ticks
 
 G = 9.80665
 DEG = math.pi / 180
@@ -66,6 +66,8 @@ def bode_figure(vehicle: Vehicle, design: Design, speed: float):
         axes[1, col].set_xlabel(axis_label("frequency", "Hz"))
         for row in range(2):
             axes[row, col].grid(True, which="both", **GRID)
+        plain_log_ticks(axes[0, col].yaxis)  # gains as "6", "0.2", not "6x10^0"
+        plain_log_ticks(axes[1, col].xaxis)
     figure_legend(fig, axes[0, 0])
     fig.suptitle(f"Frequency response per steer at {kmh(speed)}: 3-DOF vs equivalent 2-DOF")
     return fig
