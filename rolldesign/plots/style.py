@@ -62,9 +62,10 @@ def kmh(speed: float) -> str:
 
 
 def plain_log_ticks(axis) -> None:
-    """Tick labels of a log axis as plain numbers ("6", "0.2", "20"), not "6x10^0"."""
+    """Tick labels of a log axis as plain numbers ("5", "0.2", "20"), not "6x10^0"; of the minor ticks
+    only the 2s and 5s of each decade (labels on every one run together)."""
     from matplotlib.ticker import FuncFormatter
 
     plain = FuncFormatter(lambda value, _: f"{value:g}")
     axis.set_major_formatter(plain)
-    axis.set_minor_formatter(FuncFormatter(lambda value, _: f"{value:g}" if f"{value:g}"[0] in "25" else ""))
+    axis.set_minor_formatter(FuncFormatter(lambda value, _: f"{value:g}" if f"{value:.0e}"[0] in "25" else ""))
