@@ -108,7 +108,8 @@ def numbers_of(study: Study, problem: Problem) -> Numbers:
     guard_lower, guard_upper = problem.guard_bounds()
     lbg = [(-math.inf if c.min is None else c.min / s) for c, s in zip(study.constraints, c_scales)] + guard_lower
     ubg = [(math.inf if c.max is None else c.max / s) for c, s in zip(study.constraints, c_scales)] + guard_upper
-    fixed = no_effect_variables(problem, p, start)
+    # with a change penalty a variable nothing else depends on stays at its baseline by itself
+    fixed = no_effect_variables(problem, p, start) if study.objective.change_weight == 0 else ()
     return Numbers(p, lbg, ubg, start, baseline_reads, t_scales, c_scales, fixed)
 
 

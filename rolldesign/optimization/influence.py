@@ -1,11 +1,14 @@
 """Variables that no requirement of a study depends on: left at their baseline, and said so.
 
 A variable on which no target, constraint or objective metric depends (in this model) has a flat
-objective in its direction (up to the change penalty), so a solver may leave it anywhere -- and moves
-it by how its iterations happen to go. It is fixed at its baseline (its scaled start) instead, and
-the report explains why. The test is numeric: the exact Jacobian of every read with respect to the
-scaled variables is zero (to `TOLERANCE`) at the start and at two interior points of the box; a read
-that is undefined at a point (NaN) counts as depending on everything there.
+objective in its direction when the study has no change penalty, so a solver may leave it anywhere --
+and moves it by how its iterations happen to go. It is then fixed at its baseline (its scaled start),
+and the report explains why. (With a change penalty the penalty alone holds it at its baseline; the
+check, which needs the Jacobian of every read, is then skipped.)
+
+The test is numeric: the exact Jacobian of every read with respect to the scaled variables is zero
+(to `TOLERANCE`) at the start and at two interior points of the box; a read that is undefined at a
+point (NaN) counts as depending on everything there.
 """
 
 from __future__ import annotations

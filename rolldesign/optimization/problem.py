@@ -175,8 +175,7 @@ class Problem:
             "target_jacobian", [z, P.vector], [ca.jacobian(ca.vertcat(*residuals), z) if residuals else ca.SX(0, n)]
         )
         objective_read = [f - P["change_weight"] * ca.sumsqr(z - P["start"])] if structure.objective_metric else []
-        reads_scaled = ca.vertcat(*residuals, *g[:nc], *objective_read)  # every requirement, scaled
-        self.read_jacobian = ca.Function("read_jacobian", [z, P.vector], [ca.jacobian(reads_scaled, z)])
+        self._reads = ca.vertcat(*residuals, *g[:nc], *objective_read)  # every requirement, scaled
 
     def _car(self, z: ca.SX) -> tuple[ca.SX, ca.SX]:
         """Vehicle and design vectors as expressions of the scaled variables z."""
@@ -208,6 +207,13 @@ class Problem:
             "ipopt.tol": 1e-10,
             "show_eval_warnings": False,
         }
+
+    @cached_property
+    def read_jacobian(self) -> ca.Function:
+        """(z, p) -> d(every scaled target residual, constraint and objective metric)/dz (built on first use:
+        `influence` needs it only for studies without a change penalty)."""
+        with deferred_interrupt():
+            return ca.Function("read_jacobian", [self.z, self.params.vector], [ca.jacobian(self._reads, self.z)])
 
     @cached_property
     def solver(self) -> ca.Function:
