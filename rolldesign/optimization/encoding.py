@@ -16,6 +16,7 @@ import numpy as np
 from ..model.compiled import tyre_kind, tyre_values
 from ..model.symbols import design_values, vehicle_values
 from ..params import Design, Vehicle
+from ..suspension import is_hardware_variable
 from .problem import Problem, Structure
 from .reevaluation import DEFAULT_SPEED, baseline_read
 from .study import OperatingPoint, Study, baseline_value
@@ -33,6 +34,7 @@ def structure_of(study: Study) -> Structure:
         constraints=tuple(c.metric for c in study.constraints),
         objective_metric=study.objective.metric,
         objective_sense=study.objective.sense,
+        suspension=study.suspension if any(is_hardware_variable(v.name) for v in study.variables) else None,
     )
 
 
@@ -71,7 +73,7 @@ def numbers_of(study: Study, problem: Problem) -> Numbers:
     nt = len(study.targets)
     lower = [v.lower for v in study.variables]
     upper = [v.upper for v in study.variables]
-    base = [baseline_value(v.name, vehicle, design) for v in study.variables]
+    base = [baseline_value(v.name, vehicle, design, study.suspension) for v in study.variables]
     start = np.clip([(b - lo) / (up - lo) for b, lo, up in zip(base, lower, upper)], 0.0, 1.0)
     c_scales = [scale_of(c.max, c.min, baseline_reads[nt + i]) for i, c in enumerate(study.constraints)]
     t_scales = [scale_of(t.value, baseline_reads[i]) for i, t in enumerate(study.targets)]

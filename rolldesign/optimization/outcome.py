@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import RolldesignError
-from . import feasibility
+from . import feasibility, hardware_variables
 from .elastic import elastic_design
 from .encoding import Numbers, decode, reads
 from .feasibility import CONSTRAINT_TOLERANCE, constraint_rows
@@ -106,6 +106,8 @@ def result_of(
         design=design,
         baseline=study.design,
         baseline_vehicle=study.vehicle,
+        suspension=hardware_variables.decoded(study.variables, z, study.suspension),
+        baseline_suspension=study.suspension,
         variables=tuple(v.name for v in study.variables),
         objective=float(problem.objective(z, numbers.p)),
         targets=targets,

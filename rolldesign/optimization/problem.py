@@ -11,6 +11,7 @@ from __future__ import annotations
 from contextlib import nullcontext
 from dataclasses import dataclass
 from functools import cached_property
+from types import SimpleNamespace
 from typing import ClassVar
 
 import casadi as ca
@@ -20,6 +21,7 @@ from ..model.compiled import compiled_model
 from ..model.registry import MODE_METRICS, RESPONSE_METRICS
 from ..output import silenced_output
 from ..params import Design, Vehicle
+from ..suspension import Suspension, is_hardware_variable
 from .study import DERIVED_VARIABLES, VEHICLE_VARIABLES
 
 #: Guard: K_phi' >= ROLL_STABILITY_MARGIN * K_phi keeps the optimiser away from roll instability.
@@ -44,6 +46,9 @@ class Structure:
     constraints: tuple[str, ...]
     objective_metric: str | None
     objective_sense: str
+    #: The car's hardware when the study varies some of it (its fixed quantities are constants of the
+    #: NLP, theory section 12); None otherwise, so that cars without hardware variables share solvers.
+    suspension: Suspension | None = None
 
     @property
     def guards(self) -> tuple[tuple[str, int | None], ...]:
@@ -182,6 +187,13 @@ class Problem:
         design_names = Design.field_names()
         design = {name: P["baseline"][i] for i, name in enumerate(design_names)}
         design.update({name: value[name] for name in names if name in design})
+        hardware = {name: value[name] for name in names if is_hardware_variable(name)}
+        if hardware:  # the roll parameters the varied hardware implies (12.1-12.11), in SX
+            vehicle_names = Vehicle.field_names()
+            tracks = SimpleNamespace(
+                **{f"track_{axle}": P["vehicle"][vehicle_names.index(f"track_{axle}")] for axle in ("front", "rear")}
+            )
+            design.update(self.structure.suspension.design_fields(tracks, hardware))
         if set(names) & set(DERIVED_VARIABLES):
             front, rear = design["roll_stiffness_front"], design["roll_stiffness_rear"]
             total = value.get("roll_stiffness_total", front + rear)

@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
+from typing import TYPE_CHECKING
 
 from ..model.registry import metric_info
-from ..params import Design, Vehicle
+from ..params import Design, Vehicle, car_field_info
 from ..report import display_factor, display_value, finite_or_none, format_number, format_table, json_safe
 from .study import OperatingPoint, baseline_value, variable_units
+
+if TYPE_CHECKING:
+    from ..suspension import Suspension
 
 #: IPOPT return statuses of a converged solve (any other status leaves the last iterate).
 CONVERGED_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
@@ -125,10 +129,23 @@ class Result:
     target_gradients: tuple[tuple[int, str, float], ...] = ()  # (target index, variable, d metric / d variable, SI)
     #: The solver whose answer this is: "ipopt", "sqpmethod" or "ipopt after sqpmethod (<its status>)".
     solver: str = "ipopt"
+    #: The car's suspension hardware (theory section 12) at the answer and at the baseline; None without.
+    suspension: Suspension | None = None
+    baseline_suspension: Suspension | None = None
 
     def variable_value(self, name: str, which: str = "after") -> float:
-        vehicle, design = (self.vehicle, self.design) if which == "after" else (self.baseline_vehicle, self.baseline)
-        return baseline_value(name, vehicle, design)
+        if which == "after":
+            return baseline_value(name, self.vehicle, self.design, self.suspension)
+        return baseline_value(name, self.baseline_vehicle, self.baseline, self.baseline_suspension)
+
+    def implied_roll_parameters(self) -> dict[str, tuple[float, float]]:
+        """Design field -> (before, after) for every roll parameter the car's hardware determines (SI)."""
+        if self.suspension is None:
+            return {}
+        return {
+            name: (getattr(self.baseline, name), getattr(self.design, name))
+            for name in self.suspension.design_fields(self.vehicle)
+        }
 
     def metric_at(self, metric: str, point: OperatingPoint) -> float:
         """A metric of the returned design at an operating point (SI)."""
@@ -169,6 +186,10 @@ class Result:
             "variables": {
                 name: {"before": self.variable_value(name, "before"), "after": self.variable_value(name)}
                 for name in self.variables
+            },
+            "implied_roll_parameters": {
+                name: {"before": before, "after": after}
+                for name, (before, after) in self.implied_roll_parameters().items()
             },
             "roll_damping": self.vehicle.roll_damping,
             "objective": finite_or_none(self.objective),
@@ -255,6 +276,18 @@ class Result:
             rows.append((name, format_number(before), format_number(after), display))
         title = "Design" if self.success else f"Design (NOT OPTIMAL{self.design_status.removeprefix('not optimal')})"
         lines += ["", title, format_table(rows, ("variable", "before", "after", "unit"))]
+        implied = self.implied_roll_parameters()
+        if implied:
+            rows = []
+            for name, (before, after) in implied.items():
+                info = car_field_info(name)
+                shown_before, shown_after = (display_value(x, info["unit"], info["display"]) for x in (before, after))
+                rows.append((name, format_number(shown_before), format_number(shown_after), info["display"]))
+            lines += [
+                "",
+                "Roll parameters the hardware implies (theory section 12)",
+                format_table(rows, ("parameter", "before", "after", "unit")),
+            ]
         if self.target_gradients:
             rows = []
             for i, name, value in self.target_gradients:

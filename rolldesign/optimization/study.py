@@ -13,11 +13,13 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError, suggest
-from ..files import car_of, check_keys, read_toml
+from ..files import car_and_suspension_of, check_keys, read_toml
 from ..model.compiled import registry, tyre_kind
 from ..model.registry import METRICS, TYRE_METRICS, metric_info
 from ..params import Design, Vehicle, car_field_info
+from ..suspension import Suspension, is_hardware_variable
 from ..units import shown, to_si
+from . import hardware_variables
 
 #: Every metric name of every tyre model kind (a study checks its car's kind in `Study`).
 KNOWN_METRICS = {**METRICS, **TYRE_METRICS}
@@ -31,7 +33,9 @@ VEHICLE_VARIABLES = ("roll_damping",)
 
 
 def variable_units(name: str) -> tuple[str, str, str]:
-    """(SI unit, display unit, description) of a design variable."""
+    """(SI unit, display unit, description) of a design variable (hardware ones too, theory 12)."""
+    if is_hardware_variable(name):
+        return hardware_variables.units(name)[:3]
     if name in DERIVED_VARIABLES:
         return DERIVED_VARIABLES[name]
     info = car_field_info(name)
@@ -42,8 +46,10 @@ def variable_names() -> tuple[str, ...]:
     return (*Design.field_names(), *DERIVED_VARIABLES, *VEHICLE_VARIABLES)
 
 
-def baseline_value(name: str, vehicle: Vehicle, design: Design) -> float:
-    """The baseline value of a variable (derived ones from the design)."""
+def baseline_value(name: str, vehicle: Vehicle, design: Design, suspension: Suspension | None = None) -> float:
+    """The baseline value of a variable (derived ones from the design, hardware ones from ``suspension``)."""
+    if is_hardware_variable(name):
+        return hardware_variables.baseline(name, suspension)
     return getattr(vehicle if name in VEHICLE_VARIABLES else design, name)
 
 
@@ -63,7 +69,9 @@ class Variable:
     upper: float
 
     def __post_init__(self) -> None:
-        if not isinstance(self.name, str) or self.name not in variable_names():
+        if is_hardware_variable(self.name):
+            hardware_variables.units(self.name)  # an InputError for an unknown quantity
+        elif not isinstance(self.name, str) or self.name not in variable_names():
             raise InputError(f"variables: {self.name!r} is not a design quantity{suggest(self.name, variable_names())}")
         unit = variable_units(self.name)[0]
         lower = to_si(self.lower, unit, f"variables.{self.name}[0]")
@@ -85,6 +93,8 @@ class Variable:
                 f"variables.{self.name} = [{lower:g}, {upper:g}]: expected bounds within "
                 f"[{admissible[0]:g}, {admissible[1]:g}]"
             )
+        if is_hardware_variable(self.name):
+            hardware_variables.check_bounds(self.name, lower, upper)
         object.__setattr__(self, "lower", lower)
         object.__setattr__(self, "upper", upper)
 
@@ -233,6 +243,8 @@ class Study:
     constraints: tuple[Constraint, ...] = ()
     objective: Objective = Objective()
     name: str = "study"
+    #: The car's suspension hardware (theory section 12), whose quantities may be variables.
+    suspension: Suspension | None = None
 
     def __post_init__(self) -> None:
         for name, cls in (("vehicle", Vehicle), ("design", Design), ("objective", Objective)):
@@ -249,6 +261,8 @@ class Study:
             if wrong is not None:
                 raise InputError(f"study.{name}: expected {cls.__name__} items, got {type(wrong).__name__} {wrong!r}")
             object.__setattr__(self, name, items)
+        if self.suspension is not None and not isinstance(self.suspension, Suspension):
+            raise InputError(f"study.suspension: expected a Suspension or None, got {type(self.suspension).__name__}")
         names = [v.name for v in self.variables]
         if not names:
             raise InputError("variables: the study varies nothing; list at least one design quantity")
@@ -261,6 +275,7 @@ class Study:
                 f"variables: {sorted(derived)[0]!r} and {sorted(direct)[0]!r} both set the roll stiffnesses; "
                 "use either front/rear or total/split"
             )
+        hardware_variables.check_study(self.variables, self.vehicle, self.design, self.suspension)
         available = registry(tyre_kind(self.vehicle))
         for item in (*self.targets, *self.constraints, self.objective):
             if item.metric is not None and item.metric not in available:
@@ -301,10 +316,10 @@ _OBJECTIVE_KEYS = ("change_weight", "minimize", "maximize", "weight", "speed", "
 
 def study_from_dict(data: Mapping[str, Any], source: str = "study", base: Path | None = None) -> Study:
     """Build a `Study` from parsed TOML (see `load_study`)."""
-    vehicle, design = car_of(data, source, base)  # its errors name their file already
+    vehicle, design, suspension = car_and_suspension_of(data, source, base)  # its errors name their file already
     try:
         variables = []
-        for name, bounds in _table(data.get("variables", {}), "[variables]").items():
+        for name, bounds in hardware_variables.flattened(_table(data.get("variables", {}), "[variables]")).items():
             if not (isinstance(bounds, list) and len(bounds) == 2):
                 raise InputError(f"variables.{name} = {bounds!r}: expected [lower, upper]")
             variables.append(Variable(name, *bounds))
@@ -324,7 +339,14 @@ def study_from_dict(data: Mapping[str, Any], source: str = "study", base: Path |
             constraints.append(Constraint(**item, where=where))
         objective = _objective(_table(data.get("objective", {}), "[objective]"))
         return Study(
-            vehicle, design, tuple(variables), tuple(targets), tuple(constraints), objective, name=Path(source).stem
+            vehicle,
+            design,
+            tuple(variables),
+            tuple(targets),
+            tuple(constraints),
+            objective,
+            name=Path(source).stem,
+            suspension=suspension,
         )
     except InputError as exc:
         raise InputError(f"{source}: {exc}") from None

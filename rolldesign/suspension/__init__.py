@@ -15,7 +15,15 @@ centreline, z up from the ground, the tyre contact point at (d/2, 0); all values
 
 from .equations import *  # noqa: F403  (the equations, one function each)
 from .equations import __all__ as _equations
-from .hardware import DERIVED, AxleHardware, Springs, Suspension, split_variable_name, variable_name
+from .hardware import (
+    DERIVED,
+    AxleHardware,
+    Springs,
+    Suspension,
+    is_hardware_variable,
+    split_variable_name,
+    variable_name,
+)
 from .linkages import DoubleWishbone, Geometry, MacPherson, SwingArm
 from .specs import AXLES, quantity_info
 from .tables import KEYS, axle_from_table, key_info, suspension_from_table
@@ -33,6 +41,7 @@ __all__ = [
     "Suspension",
     "SwingArm",
     "axle_from_table",
+    "is_hardware_variable",
     "quantity_info",
     "split_variable_name",
     "variable_name",

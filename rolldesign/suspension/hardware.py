@@ -233,6 +233,11 @@ class Suspension:
 VARIABLE_PREFIX = "suspension."
 
 
+def is_hardware_variable(name: object) -> bool:
+    """True for a name of the form ``suspension.<...>`` (a hardware quantity as a study variable)."""
+    return isinstance(name, str) and name.startswith(VARIABLE_PREFIX)
+
+
 def variable_name(axle: str, quantity: str) -> str:
     """``"suspension.<axle>.<quantity>"``, the study-variable name of a hardware quantity."""
     return f"{VARIABLE_PREFIX}{axle}.{quantity}"

@@ -78,3 +78,9 @@ def quantity_info(name: str) -> tuple[str, str, str, tuple]:
         where = "lateral position from the centreline" if axis == "y" else "height above ground"
         return "m", "mm", f"{point.replace('_', ' ')} hardpoint, {where}", ANY
     raise KeyError(name)
+
+
+def all_quantities() -> tuple[str, ...]:
+    """Every name `quantity_info` knows (the hardware quantities a study may vary)."""
+    points = dict.fromkeys((*DOUBLE_WISHBONE_POINTS, *MACPHERSON_POINTS))
+    return (*SPRINGS, *SWING_ARM, "bump_steer", *(f"{p}_{axis}" for p in points for axis in "yz"))
