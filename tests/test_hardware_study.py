@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import math
 
+import casadi as ca
 import numpy as np
 import pytest
 from conftest import EXAMPLES, STUDIES
@@ -17,6 +18,7 @@ from rolldesign.files import load_with_suspension
 from rolldesign.optimization import Variable, load_study, optimize
 from rolldesign.optimization.encoding import numbers_of, structure_of
 from rolldesign.optimization.problem import problem_for
+from rolldesign.suspension import centre_denominator
 from rolldesign.units import convert
 
 STUDY = STUDIES / "sedan_hardware_bars_and_instant_centres.toml"
@@ -181,3 +183,28 @@ def test_a_swing_arm_car_designs_its_instant_centre(tmp_path):
     m = rd.evaluate(result.vehicle, result.design, 25.0)
     assert m["roll_axis_height"] == pytest.approx(0.06, rel=1e-6)
     assert math.isclose(m["understeer_gradient"], 2.0 * DEG_PER_G, rel_tol=1e-6)
+
+
+def test_moving_hardpoints_keeps_the_instant_centre_clear_of_the_contact_point():
+    study = load_study(STUDY)
+    problem = problem_for(structure_of(study))
+    assert [kind for kind, _ in problem.structure.guards].count("linkage") == 2  # both axles move hardpoints
+    assert any("front instant centre clear of the contact point" in label for label in problem.guard_labels)
+    numbers = numbers_of(study, problem)
+    g = np.asarray(problem_g(problem)(numbers.start, numbers.p)).ravel()
+    assert g[-2:] == pytest.approx([1.0, 1.0], rel=1e-12)  # N / N(as built) at the built car
+    # the margin is (12.10)'s N of the moved hardpoints over the built one's
+    _, _, suspension = load_with_suspension(SEDAN_HARDWARE)
+    front = suspension.front
+    moved = front.with_quantities({"upper_inner_z": 0.47})
+    margin = front.linkage_margin(1.55, {"upper_inner_z": 0.47})
+    built, changed = (sus_denominator(h) for h in (front, moved))
+    assert margin == pytest.approx(changed / built, rel=1e-14)
+
+
+def problem_g(problem):
+    return ca.Function("g", [problem.z, problem.params.vector], [problem.g])
+
+
+def sus_denominator(hardware):
+    return centre_denominator(hardware.geometry.centre(), 1.55)

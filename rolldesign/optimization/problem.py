@@ -21,7 +21,7 @@ from ..model.compiled import compiled_model
 from ..model.registry import MODE_METRICS, RESPONSE_METRICS
 from ..output import silenced_output
 from ..params import Design, Vehicle
-from ..suspension import Suspension, is_hardware_variable
+from ..suspension import AXLES, Suspension, is_hardware_variable, split_variable_name
 from .study import DERIVED_VARIABLES, VEHICLE_VARIABLES
 
 #: Guard: K_phi' >= ROLL_STABILITY_MARGIN * K_phi keeps the optimiser away from roll instability.
@@ -34,6 +34,8 @@ NEEDS_OSCILLATORY_YAW = {"natural_frequency", "damping_ratio"}
 MIN_DECAY_RATE = 1e-2
 #: Guard (load-sensitive tyres): lateral_acceleration_limit >= this * |a_y| at every read.
 LIMIT_MARGIN = 1.01
+#: Guard (hardpoint variables): N of (12.10) >= this * its value on the built car (theory section 12).
+LINKAGE_MARGIN = 0.05
 
 
 @dataclass(frozen=True)
@@ -59,7 +61,9 @@ class Structure:
         - ("yaw", i): read i needs an oscillatory yaw mode of the equivalent 2-DOF model;
         - ("inertia", None): a 3-DOF mode or response is read: a positive-definite mass matrix;
         - ("stable", i): read i is a step or frequency response, which needs a stable 3-DOF car;
-        - ("limit", i): load-sensitive tyres: read i's lateral acceleration must be below the limit.
+        - ("limit", i): load-sensitive tyres: read i's lateral acceleration must be below the limit;
+        - ("linkage", axle): hardpoints of that axle are variables: its instant centre stays clear of
+          the tyre contact point (theory 12.10).
         """
         reads = (*self.targets, *self.constraints, *([self.objective_metric] if self.objective_metric else []))
         guards: list[tuple[str, int | None]] = [("roll", None)]
@@ -69,6 +73,12 @@ class Structure:
         guards += [("stable", i) for i, name in enumerate(reads) if name in RESPONSE_METRICS]
         if self.kind == "load_sensitive":
             guards += [("limit", i) for i in range(len(reads))]
+        if self.suspension is not None:
+            moved = {split_variable_name(name) for name in self.variables if is_hardware_variable(name)}
+            for axle, hardware in self.suspension.axles().items():
+                points = {quantity for moved_axle, quantity in moved if moved_axle == axle} & set(hardware.quantities())
+                if hasattr(hardware.geometry, "denominator") and any(q.endswith(("_y", "_z")) for q in points):
+                    guards.append(("linkage", AXLES.index(axle)))
         return tuple(guards)
 
 
@@ -167,6 +177,11 @@ class Problem:
             elif kind == "stable":
                 g.append(-metric("max_real_eigenvalue", i, lateral_acceleration=0.0))
                 label, lower = "stable 3-DOF car: max real eigenvalue < 0", MIN_DECAY_RATE
+            elif kind == "linkage":
+                axle = AXLES[i]
+                changes = {q: v for (a, q), v in self._hardware.items() if a == axle}
+                g.append(self.structure.suspension.axles()[axle].linkage_margin(self._tracks[axle], changes))
+                label, lower = f"{axle} instant centre clear of the contact point (12.10)", LINKAGE_MARGIN
             else:
                 a_y = ca.fabs(P["lateral_acceleration"][i])
                 g.append(metric("lateral_acceleration_limit", i) - LIMIT_MARGIN * a_y)
@@ -188,11 +203,11 @@ class Problem:
         design = {name: P["baseline"][i] for i, name in enumerate(design_names)}
         design.update({name: value[name] for name in names if name in design})
         hardware = {name: value[name] for name in names if is_hardware_variable(name)}
+        vehicle_names = Vehicle.field_names()
+        self._tracks = {axle: P["vehicle"][vehicle_names.index(f"track_{axle}")] for axle in AXLES}
+        self._hardware = {split_variable_name(name): x for name, x in hardware.items()}
         if hardware:  # the roll parameters the varied hardware implies (12.1-12.11), in SX
-            vehicle_names = Vehicle.field_names()
-            tracks = SimpleNamespace(
-                **{f"track_{axle}": P["vehicle"][vehicle_names.index(f"track_{axle}")] for axle in ("front", "rear")}
-            )
+            tracks = SimpleNamespace(**{f"track_{axle}": track for axle, track in self._tracks.items()})
             design.update(self.structure.suspension.design_fields(tracks, hardware))
         if set(names) & set(DERIVED_VARIABLES):
             front, rear = design["roll_stiffness_front"], design["roll_stiffness_rear"]

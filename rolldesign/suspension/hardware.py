@@ -133,6 +133,17 @@ class AxleHardware:
         bump_steer = q.get("bump_steer")
         return AxleHardware(springs, geometry, bump_steer, self.unsprung_mass, self.unsprung_cg_height)
 
+    def linkage_margin(self, track: Expr, values: Mapping[str, Expr]) -> Expr | None:
+        """N(values) / N(as built) of (12.10) for hardpoint geometry (None for a swing arm or none).
+
+        Positive while the instant centre stays on the built car's side of the tyre contact point; an
+        optimiser moving hardpoints keeps it away from 0, where (12.10) divides by zero.
+        """
+        if not hasattr(self.geometry, "denominator"):
+            return None
+        built = self.quantities()
+        return self.geometry.denominator({**built, **values}, track) / self.geometry.denominator(built, track)
+
     def roll_parameters(self, track: Expr, values: Mapping[str, Expr] | None = None) -> dict[str, Expr]:
         """The axle's roll parameters that its hardware determines (keys of `DERIVED`), SI.
 

@@ -97,6 +97,10 @@ class _Hardpoints(_Linkage):
         centre = self._checked(self.centre_of(q), track)
         return roll_centre_height_of_centre(centre, track), camber_rate_of_centre(centre, track, share)
 
+    def denominator(self, q: Mapping[str, Expr], track: Expr) -> Expr:
+        """N = W d/2 - Y of (12.10) from the quantities ``q``: zero when the instant centre is at the contact point."""
+        return centre_denominator(self.centre_of(q), track)
+
     def swing_arm(self, track: float) -> tuple[float, float]:
         """(L, h_ic) [m] of (12.9) (L = inf for parallel arms)."""
         return swing_arm_of_centre(self._checked(self.centre(), track), track)
