@@ -7,18 +7,18 @@ from a TOML file (`load_study`) are the same object. See the README ("Design stu
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
-from ..errors import InputError, suggest
-from ..files import car_and_suspension_of, check_keys, read_toml
+from ..errors import InputError, StudyWarning, suggest
 from ..model.compiled import registry, tyre_kind
 from ..model.registry import METRICS, TYRE_METRICS, metric_info
 from ..params import Design, Vehicle, car_field_info
+from ..plausibility import warn_if_implausible
 from ..suspension import Suspension, is_hardware_variable
-from ..units import shown, to_si
+from ..units import convert, shown, to_si
 from . import hardware_variables
 
 #: Every metric name of every tyre model kind (a study checks its car's kind in `Study`).
@@ -138,6 +138,14 @@ def _metric_and_point(metric: str, speed: object, lateral_acceleration: object, 
     )
     if info.needs_speed and point_speed is None:
         raise InputError(f'{where}: metric {metric!r} depends on speed: give speed = (e.g. "100 km/h")')
+    if point_speed is not None and not info.needs_speed:
+        warnings.warn(
+            f"{where}: speed = {shown(speed, point_speed)} is ignored: {metric!r} does not depend on speed",
+            StudyWarning,
+            stacklevel=2,
+        )
+    elif point_speed is not None:
+        warn_if_implausible("speed", point_speed, "m/s", f"{where}.speed")
     if info.needs_lateral_acceleration and a_y is None:
         raise InputError(
             f'{where}: metric {metric!r} is read at a lateral acceleration: give lateral_acceleration = (e.g. "0.5 g")'
@@ -194,6 +202,7 @@ class Constraint(_ReadAtPoint):
     def __post_init__(self) -> None:
         self._resolve_point(self.where)
         unit = metric_info(self.metric).unit or ""
+        written = {"min": self.min, "max": self.max}
         for bound in ("min", "max"):
             value = getattr(self, bound)
             if value is not None:
@@ -201,9 +210,8 @@ class Constraint(_ReadAtPoint):
         if self.min is None and self.max is None:
             raise InputError(f"{self.where} ({self.metric}): give min, max or both")
         if self.min is not None and self.max is not None and self.min > self.max:
-            raise InputError(
-                f"{self.where} ({self.metric}): min = {self.min:g} > max = {self.max:g} (SI): expected min <= max"
-            )
+            low, high = shown(written["min"], self.min), shown(written["max"], self.max)
+            raise InputError(f"{self.where} ({self.metric}): min = {low} > max = {high}: expected min <= max")
 
 
 @dataclass(frozen=True)
@@ -276,6 +284,9 @@ class Study:
                 "use either front/rear or total/split"
             )
         hardware_variables.check_study(self.variables, self.vehicle, self.design, self.suspension)
+        for variable in self.variables:
+            value = baseline_value(variable.name, self.vehicle, self.design, self.suspension)
+            _warn_baseline_outside(variable, value)
         available = registry(tyre_kind(self.vehicle))
         for item in (*self.targets, *self.constraints, self.objective):
             if item.metric is not None and item.metric not in available:
@@ -296,90 +307,18 @@ class Study:
         return dataclasses.replace(self, **changes)
 
 
-def _table(value: Any, where: str) -> Mapping[str, Any]:
-    if not isinstance(value, Mapping):
-        raise InputError(f"{where} must be a table, got {value!r}")
-    return value
-
-
-def _array_of_tables(data: Mapping[str, Any], key: str) -> list[Mapping[str, Any]]:
-    items = data.get(key, [])
-    if not isinstance(items, list):
-        raise InputError(f"[[{key}]] must be an array of tables (write [[{key}]] for each entry)")
-    return [_table(item, f"[[{key}]] #{i + 1}") for i, item in enumerate(items)]
-
-
-_TARGET_KEYS = ("metric", "value", "weight", "speed", "lateral_acceleration")
-_CONSTRAINT_KEYS = ("metric", "min", "max", "speed", "lateral_acceleration")
-_OBJECTIVE_KEYS = ("change_weight", "minimize", "maximize", "weight", "speed", "lateral_acceleration")
-
-
-def study_from_dict(data: Mapping[str, Any], source: str = "study", base: Path | None = None) -> Study:
-    """Build a `Study` from parsed TOML (see `load_study`)."""
-    vehicle, design, suspension = car_and_suspension_of(data, source, base)  # its errors name their file already
-    try:
-        variables = []
-        for name, bounds in hardware_variables.flattened(_table(data.get("variables", {}), "[variables]")).items():
-            if not (isinstance(bounds, list) and len(bounds) == 2):
-                raise InputError(f"variables.{name} = {bounds!r}: expected [lower, upper]")
-            variables.append(Variable(name, *bounds))
-        targets = []
-        for i, item in enumerate(_array_of_tables(data, "target")):
-            where = f"target #{i + 1}"
-            check_keys(item, _TARGET_KEYS, where)
-            if "metric" not in item or "value" not in item:
-                raise InputError(f"{where}: needs metric = ... and value = ...")
-            targets.append(Target(**item, where=where))
-        constraints = []
-        for i, item in enumerate(_array_of_tables(data, "constraint")):
-            where = f"constraint #{i + 1}"
-            check_keys(item, _CONSTRAINT_KEYS, where)
-            if "metric" not in item:
-                raise InputError(f"{where}: needs metric = ...")
-            constraints.append(Constraint(**item, where=where))
-        objective = _objective(_table(data.get("objective", {}), "[objective]"))
-        return Study(
-            vehicle,
-            design,
-            tuple(variables),
-            tuple(targets),
-            tuple(constraints),
-            objective,
-            name=Path(source).stem,
-            suspension=suspension,
-        )
-    except InputError as exc:
-        raise InputError(f"{source}: {exc}") from None
-
-
-def _objective(table: Mapping[str, Any]) -> Objective:
-    check_keys(table, _OBJECTIVE_KEYS, "[objective]")
-    if "minimize" in table and "maximize" in table:
-        raise InputError("[objective]: give minimize or maximize, not both")
-    sense = "maximize" if "maximize" in table else "minimize"
-    return Objective(
-        change_weight=table.get("change_weight", 0.0),
-        metric=table.get(sense),
-        sense=sense,
-        weight=table.get("weight", 1.0),
-        speed=table.get("speed"),
-        lateral_acceleration=table.get("lateral_acceleration"),
+def _warn_baseline_outside(variable: Variable, baseline: float) -> None:
+    """A `StudyWarning` when the baseline of ``variable`` lies outside its bounds (the optimiser starts at
+    the nearest bound; the change penalty still measures from the baseline)."""
+    if variable.lower <= baseline <= variable.upper:
+        return
+    unit, display, _ = variable_units(variable.name)
+    show = lambda x: f"{convert(x, unit or 'dimensionless', display or 'dimensionless'):.4g}"  # noqa: E731
+    suffix = f" {display}" if display else ""
+    nearest = "lower" if baseline < variable.lower else "upper"
+    warnings.warn(
+        f"variables.{variable.name} = [{show(variable.lower)}, {show(variable.upper)}]{suffix}: the baseline "
+        f"{show(baseline)}{suffix} is outside the bounds; the optimiser starts from the {nearest} bound",
+        StudyWarning,
+        stacklevel=3,
     )
-
-
-def load_study(path: str | Path) -> Study:
-    """Read a study TOML file.
-
-    The file holds ``[vehicle]`` and ``[design]`` (or ``car = "file.toml"`` naming a car file, whose
-    design a ``[design]`` table may partly override), ``[variables]`` (name = [lower, upper]),
-    ``[[target]]`` and ``[[constraint]]`` entries and an optional ``[objective]``.
-
-    Raises
-    ------
-    InputError
-        Unknown metric or variable (with the nearest valid name), lower > upper, a speed-dependent
-        metric without speed, wrong units, impossible values.
-    """
-    data = read_toml(path)  # checks that path is one
-    path = Path(path)
-    return study_from_dict(data, str(path), path.parent)
