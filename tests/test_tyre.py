@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from scipy.optimize import minimize_scalar
 
 import rolldesign as rd
-from rolldesign.model import metrics, tyre
+from rolldesign.model import load_sensitive, metrics, tyre
 from rolldesign.model.geometry import effective_roll_stiffness
 from rolldesign.model.symbols import design_values, symbols, vehicle_values
 from rolldesign.report import metrics_report
@@ -51,7 +51,7 @@ def test_tyre_is_normalised_to_the_vehicle_stiffnesses_at_the_static_load():
     t = tyres().front
     slip, camber = ca.SX.sym("slip"), ca.SX.sym("camber")
     static = 4300.0
-    force = tyre.lateral_force(t, 55e3, 5.5e3, static, static, slip, camber)
+    force = load_sensitive.lateral_force(t, 55e3, 5.5e3, static, static, slip, camber)
     gradient = ca.Function("g", [slip, camber], [ca.gradient(force, ca.vertcat(slip, camber))])
     k, minus_kc = np.asarray(gradient(0, 0)).ravel()
     assert k == pytest.approx(55e3, rel=1e-12)
@@ -62,12 +62,12 @@ def test_tyre_saturates_at_mu_fz_and_loses_stiffness_beyond_the_peak_load():
     t = tyres(friction_load_sensitivity=0.2).front
     static = 4000.0
     slips = np.linspace(0, 1.5, 3001)
-    curve = np.array([tyre.lateral_force(t, 55e3, 0.0, static, static, s, 0.0) for s in slips])
+    curve = np.array([load_sensitive.lateral_force(t, 55e3, 0.0, static, static, s, 0.0) for s in slips])
     assert curve.max() == pytest.approx(1.0 * static, rel=1e-6)  # D = mu_0 F_static at the static load
     heavy = 2 * static
-    heavy_curve = [tyre.lateral_force(t, 55e3, 0.0, static, heavy, s, 0.0) for s in slips]
+    heavy_curve = [load_sensitive.lateral_force(t, 55e3, 0.0, static, heavy, s, 0.0) for s in slips]
     assert max(heavy_curve) == pytest.approx(1.0 * (1 - 0.2) * heavy, rel=1e-6)  # mu falls with load
-    stiffness = [tyre.cornering_stiffness(t, 55e3, static, load) for load in (3000, 7000, 11000)]
+    stiffness = [load_sensitive.cornering_stiffness(t, 55e3, static, load) for load in (3000, 7000, 11000)]
     assert stiffness[1] > stiffness[0] and stiffness[1] > stiffness[2]  # peaks at stiffness_peak_load
     # Pacejka's form, normalised: K = K_static sin(2 atan(F/F_p)) / sin(2 atan(F_s/F_p))
     expected = 55e3 * math.sin(2 * math.atan(11000 / 7000)) / math.sin(2 * math.atan(static / 7000))
@@ -78,7 +78,7 @@ def test_a_tyre_without_load_makes_no_force():
     t = tyres().front
     static = 4000.0
     for load in (0.0, -1000.0, -static):
-        force = tyre.lateral_force(t, 55e3, 5e3, static, load, 0.3, 0.05)
+        force = load_sensitive.lateral_force(t, 55e3, 5e3, static, load, 0.3, 0.05)
         assert abs(force) <= 1e-3 * static  # the smooth positive part of the load: at most eps/2 = 2 N
 
 
@@ -242,7 +242,7 @@ def axle_capacity(vehicle, design, axle, a_y) -> tuple[float, float]:
     loads = tyre.axle_contact_loads(static, static - transfer, static + transfer)  # >= 0 past wheel lift
 
     def force(slip):
-        return sum(tyre.lateral_force(t, k, kc, static, load, slip, camber) for load in loads)
+        return sum(load_sensitive.lateral_force(t, k, kc, static, load, slip, camber) for load in loads)
 
     # peak slips of heavily loaded, low-C tyres exceed 1 rad (C = 1.1: B alpha* = tan(pi / 2.2) ~ 7),
     # beyond 3 rad in the hypothesis sample; a grid ending at 3 rad missed them by 1e-5 of the force
@@ -349,7 +349,7 @@ def test_inner_wheel_load_reaches_zero_at_the_section_4_wheel_lift_a_y():
     assert "note: the inner rear wheel has lifted" in metrics_report(beyond, 25.0, 1.05 * lift)
     # the lifted tyre makes no force, the outer tyre carries the whole axle (2 F_static): the axle's stiffness
     # is that tyre's alone (to the lifted tyre's residual ~1e-3 of the load from the smooth positive part)
-    outer = tyre.cornering_stiffness(vehicle.tyre.rear, 60e3, static, 2 * static)
+    outer = load_sensitive.cornering_stiffness(vehicle.tyre.rear, 60e3, static, 2 * static)
     assert beyond["equivalent_cornering_stiffness_rear"] == pytest.approx(outer / 2, rel=2e-3)
 
 

@@ -1,33 +1,35 @@
-"""Steady-state cornering with load-sensitive tyres: slip angles, steer, the limit (theory sections 4, 5, 9).
+"""Steady-state cornering with nonlinear tyres: slip angles, steer, the limit (theory sections 4, 5, 9).
 
-At a steady lateral acceleration a_y each axle must make the force equilibrium asks of it (front
-m a_y l_r / l, rear m a_y l_f / l, `cornering`). Its two tyres carry the loads of section 4,
-F_z,static -/+ Delta W a_y (the first is the left tyre, the inner one for a_y > 0; past wheel lift the
-outer tyre carries the whole axle), have the camber of section 5 and one common slip angle beta. The
-axle force F_L(beta) + F_R(beta) of `tyre` must equal
-the required force: beta is solved by a fixed number of unrolled Newton steps, so it is an SX
-expression of the vehicle, design, tyre parameters and a_y, and its derivatives (for the understeer
-gradient and for IPOPT) are those of the implicit function at convergence.
+At a steady lateral acceleration a_y each axle must make the force equilibrium asks of it (front m a_y
+l_r / l, rear m a_y l_f / l, `cornering`). Its two tyres carry the loads of section 4, F_z,static -/+
+Delta W a_y (the first is the left tyre, the inner one for a_y > 0; past wheel lift the outer tyre
+carries the whole axle), have the camber of section 5 and one common slip angle beta. The axle force
+F_L(beta) + F_R(beta) must equal the required force: beta is solved by a fixed number of unrolled Newton
+steps, so it is an SX expression of the vehicle, design, tyre parameters and a_y, and its derivatives
+(for the understeer gradient and for IPOPT) are those of the implicit function at convergence.
 
-The limit of an axle is the a_y at which its required force reaches the largest force its two tyres
-can make together: the root (beta*, a*) of
+The limit of an axle is the a_y at which its required force reaches the largest force its two tyres can
+make together: the root (beta*, a*) of
 
     dF_axle / dbeta (beta, a) = 0,    F_axle(beta, a) = required force (a),
 
-again by unrolled Newton steps (in two unknowns) from the limit of the sum of the two tyres' peak
-forces. The car's limit is the smaller of the two axle limits. All of this is smooth (no branching on
-values) except the final min of the two axle limits.
+again by unrolled Newton steps (in two unknowns) from the limit of the sum of the two tyres' peak forces.
+The car's limit is the smaller of the two axle limits. All of this is smooth (no branching on values)
+except the final min of the two axle limits.
+
+The tyres are any kind behind the `tyre.AxleTyre` interface (``t`` is a `tyre.CarTyres`): the load-
+sensitive tyre of `load_sensitive`, the Magic Formula tyre of `magic_formula`. The left tyre of an axle
+is the kind's, the right one its mirror image (`tyre.MirroredTyre`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any
 
 import casadi as ca
 
-from . import cornering, geometry, tyre
+from . import cornering, geometry, load_sensitive, tyre
 from .geometry import Expr
 
 #: Newton steps of the slip-angle solve (quadratic convergence; the last steps matter only near the limit).
@@ -41,17 +43,16 @@ AXLES = ("front", "rear")
 
 @dataclass(frozen=True)
 class AxleState:
-    """One axle at a lateral acceleration: its tyres' parameters, loads, camber and required force.
+    """One axle at a lateral acceleration: its two tyres, their loads, camber and the required force.
 
+    ``left`` is the axle's `tyre.AxleTyre` (on the left of the car), the right tyre its mirror image.
     Loads are per tyre [N] (section 4; ``inner_load`` is the left tyre, the inner one for a_y > 0; past
     wheel lift it is ~0 and the outer tyre carries the axle, `tyre.axle_contact_loads`); ``camber``
     [rad] is common to both tyres; ``required_force`` [N] is the lateral force of the whole axle that
     equilibrium needs.
     """
 
-    tyre: Any
-    cornering_stiffness: Expr
-    camber_stiffness: Expr
+    left: tyre.AxleTyre
     static_load: Expr
     inner_load: Expr
     outer_load: Expr
@@ -59,71 +60,68 @@ class AxleState:
     required_force: Expr
 
     @property
+    def tyres(self) -> tuple[tuple[tyre.AxleTyre, Expr], tuple[tyre.AxleTyre, Expr]]:
+        """(tyre, load) of the left (inner for a_y > 0) and the right tyre."""
+        return (self.left, self.inner_load), (tyre.MirroredTyre(self.left), self.outer_load)
+
+    @property
     def loads(self) -> tuple[Expr, Expr]:
         return self.inner_load, self.outer_load
 
     def force(self, slip) -> Expr:
         """F_axle(beta): the sum of the two tyres' lateral forces at slip ``slip`` [N]."""
-        return sum(
-            tyre.lateral_force(
-                self.tyre, self.cornering_stiffness, self.camber_stiffness, self.static_load, load, slip, self.camber
-            )
-            for load in self.loads
-        )
+        return sum(t.lateral_force(load, slip, self.camber) for t, load in self.tyres)
+
+    def static_stiffness(self) -> Expr:
+        """K of one tyre at the static load, zero slip and camber [N/rad] (the linear car's K)."""
+        return self.left.cornering_stiffness(self.static_load)
 
     def stiffness(self) -> Expr:
         """Sum of the two tyres' cornering stiffnesses at their loads, 2 K_eq (section 9) [N/rad]."""
-        return sum(
-            tyre.cornering_stiffness(self.tyre, self.cornering_stiffness, self.static_load, load) for load in self.loads
-        )
+        return sum(t.cornering_stiffness(load) for t, load in self.tyres)
 
     def camber_force(self) -> Expr:
         """Sum of K_c(F_z) gamma over the two tyres [N]: the camber thrust is minus this."""
-        return sum(tyre.camber_stiffness(self.camber_stiffness, self.static_load, load) for load in self.loads) * (
-            self.camber
-        )
+        return sum(t.camber_stiffness(load) for t, load in self.tyres) * self.camber
 
     def peak_force(self) -> Expr:
-        """Sum of the two tyres' peak forces mu(F_z) F_z [N], an upper bound of the axle's force."""
-        return sum(tyre.peak_force(self.tyre, self.static_load, load) for load in self.loads)
+        """Sum of the two tyres' peak (leftward) forces [N], an upper bound of the axle's force."""
+        return sum(t.peak_force(load, self.camber) for t, load in self.tyres)
 
     def peak_slip(self) -> Expr:
         """Peak-force-weighted mean of the two tyres' peak slips [rad]: a start for the limit solve."""
         weighted = 0
-        for load in self.loads:
-            peak = tyre.peak_force(self.tyre, self.static_load, load)
-            slip = tyre.peak_slip(
-                self.tyre, self.cornering_stiffness, self.camber_stiffness, self.static_load, load, self.camber
-            )
-            weighted = weighted + peak * slip
+        for t, load in self.tyres:
+            weighted = weighted + t.peak_force(load, self.camber) * t.peak_slip(load, self.camber)
         return weighted / self.peak_force()
 
 
-def _loads(static, inner, outer, v, d, a_y) -> tuple[Expr, Expr, Expr]:
-    """Static load and the two tyre loads of section 4, held >= 0 past wheel lift (`tyre.axle_contact_loads`)."""
-    return static, *tyre.axle_contact_loads(static, inner(v, d, a_y), outer(v, d, a_y))
+def car_tyres(t) -> tyre.CarTyres:
+    """``t`` as `tyre.CarTyres`: itself, or an object with ``front``/``rear`` attributes that carry the
+    load-sensitive `rolldesign.params.Tyre` fields (the load-sensitive kind's symbols or a `TyreModel`)."""
+    if isinstance(t, tyre.CarTyres):
+        return t
+    kind = load_sensitive.LOAD_SENSITIVE
+    names = kind.parameter_names()
+    front, rear = ({name: getattr(axle, name) for name in names} for axle in (t.front, t.rear))
+    return tyre.CarTyres(kind, front, kind, rear)
 
 
 def axle_state(v, d, t, axle: str, a_y) -> AxleState:
     """The `AxleState` of the ``"front"`` or ``"rear"`` axle at lateral acceleration ``a_y``.
 
-    ``t`` has attributes ``front`` and ``rear``, each carrying the `rolldesign.params.Tyre` fields.
+    ``t`` is a `tyre.CarTyres` (or the load-sensitive tyres' ``front``/``rear`` parameters, `car_tyres`).
     """
-    if axle not in ("front", "rear"):
+    if axle not in AXLES:
         raise ValueError(f"axle = {axle!r}: expected 'front' or 'rear'")
     per_axle = lambda module, name: getattr(module, f"{name}_{axle}")  # noqa: E731 (the _front/_rear pairs)
+    static = per_axle(geometry, "static_wheel_load")(v)
+    inner = per_axle(cornering, "inner_wheel_load")(v, d, a_y)
+    outer = per_axle(cornering, "outer_wheel_load")(v, d, a_y)
     return AxleState(
-        getattr(t, axle),
-        per_axle(v, "cornering_stiffness"),
-        per_axle(v, "camber_stiffness"),
-        *_loads(
-            per_axle(geometry, "static_wheel_load")(v),
-            per_axle(cornering, "inner_wheel_load"),
-            per_axle(cornering, "outer_wheel_load"),
-            v,
-            d,
-            a_y,
-        ),
+        car_tyres(t).axle_tyre(v, axle),
+        static,
+        *tyre.axle_contact_loads(static, inner, outer),
         per_axle(cornering, "camber_angle")(v, d, a_y),
         2 * per_axle(cornering, "tyre_lateral_force")(v, a_y),
     )
@@ -172,7 +170,7 @@ def _limit_equations(v, d, t, axle: str) -> tuple[ca.SX, ca.SX, ca.SX]:
     force = state.force(unknown[0])
     static = axle_state(v, d, t, axle, 0.0)
     residual = ca.vertcat(
-        ca.jacobian(force, unknown[0]) / (2 * state.cornering_stiffness),
+        ca.jacobian(force, unknown[0]) / (2 * static.static_stiffness()),
         (force - state.required_force) / static.peak_force(),
     )
     return unknown, residual, force
@@ -211,13 +209,13 @@ def limit_curvature(v, d, t, axle: str, slip, a_y) -> ca.SX:
 
 
 class SteadyState:
-    """Steady-state cornering of a car with load-sensitive tyres at lateral acceleration ``a_y``.
+    """Steady-state cornering of a car with nonlinear tyres (``t``: `tyre.CarTyres`) at lateral acceleration ``a_y``.
 
     Each quantity is built once (SX, or numbers for numeric inputs) and shared by every metric.
     """
 
     def __init__(self, v, d, t, a_y) -> None:
-        self.v, self.d, self.t, self.a_y = v, d, t, a_y
+        self.v, self.d, self.t, self.a_y = v, d, car_tyres(t), a_y
 
     @cached_property
     def front_slip_angle(self) -> ca.SX:

@@ -1,40 +1,39 @@
-"""The load-sensitive lateral tyre (theory section 9, docs/tyres.md): one tyre, one axle's parameters.
+"""The tyre interface of the nonlinear model: every tyre kind is one module behind it (docs/tyres.md).
 
-``t`` carries the `rolldesign.params.Tyre` fields by name (SX symbols or floats). Every function is
-smooth in all its arguments, so IPOPT can differentiate through it:
+A `TyreKind` (the simplified load-sensitive tyre of `load_sensitive`, the Magic Formula tyre of
+`magic_formula`) names one axle's parameter vector and builds, from those parameters (SX symbols or
+numbers) and the vehicle, the `AxleTyre` of an axle: the lateral force of one tyre as a function of
+its load, slip and camber, in the theory sheet's signs (positive slip beta gives positive, leftward
+force; camber thrust is -K_c gamma, section 5), for the tyre on the *left* of the car. The right tyre
+is its mirror image (`MirroredTyre`), so a car is exactly symmetric whatever asymmetries (ply steer,
+conicity) a tyre curve has. `CarTyres` holds the kinds and parameters of both axles: it is the ``t``
+of `nonlinear`.
 
-- contact load      F = (F_z + sqrt(F_z^2 + eps^2)) / 2, eps = 1e-3 F_z,static (a tyre without load
-                    makes no force; `axle_contact_loads` keeps an axle's loads >= 0 past wheel lift)
-- cornering stiff.  K(F)   = K_static g(F / F_p) / g(F_static / F_p),  g(x) = 2x / (1 + x^2) = sin(2 atan x)
-                    (Pacejka's p1 F_z0 sin(2 atan(F_z / (p2 F_z0))) with p2 F_z0 = F_p, normalised)
-- camber stiffness  K_c(F) = K_c,static F / F_static
-- friction          mu(F)  = mu_0 (1 - k (F / F_static - 1)),   peak force D = mu(F) F
-- lateral force     F_y    = D sin(C atan(B (beta - K_c gamma / K))),   B = K / (C D)
-
-so that F_y = K beta - K_c gamma for small slip and camber, with K = K_static and K_c = K_c,static at
-the static load: the linear tyre of sections 5-8 is this tyre's tangent at the static load. Positive
-slip beta makes positive (leftward) force; positive camber gamma gives thrust toward the centrifugal
-side (-K_c gamma), as in section 5.
+Also here, shared by every kind: the smooth contact load and the axle loads past wheel lift.
 """
 
 from __future__ import annotations
 
-import math
+from abc import ABC, abstractmethod
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
 
 import casadi as ca
 
 from .geometry import Expr
 
-#: Width of the smooth positive part of the tyre load, relative to the static tyre load.
+#: Width of the smooth positive part of the tyre load, relative to a reference load of the tyre.
 LOAD_SMOOTHING = 1e-3
+AXLES = ("front", "rear")
 
 
-def contact_load(load, static_load) -> Expr:
-    """Smooth positive part of a tyre load, (F_z + sqrt(F_z^2 + eps^2)) / 2 [N]; eps = 1e-3 F_z,static.
+def contact_load(load, reference_load) -> Expr:
+    """Smooth positive part of a tyre load, (F_z + sqrt(F_z^2 + eps^2)) / 2 [N]; eps = 1e-3 F_ref.
 
     A tyre whose load computed from section 4 is negative (wheel lift) carries no load and makes no force.
     """
-    return _positive_part(load, LOAD_SMOOTHING * static_load)
+    return _positive_part(load, LOAD_SMOOTHING * reference_load)
 
 
 def _positive_part(x, width) -> Expr:
@@ -57,67 +56,108 @@ def axle_contact_loads(static_load, inner_load, outer_load) -> tuple[Expr, Expr]
     return static_load * (1 - saturated), static_load * (1 + saturated)
 
 
-def stiffness_shape(t, load) -> Expr:
-    """g(F / F_p) = sin(2 atan(F / F_p)) = 2 x / (1 + x^2), x = F / F_p [-]: peaks (= 1) at F = F_p."""
-    x = load / t.stiffness_peak_load
-    return 2 * x / (1 + x**2)
+def _at_zero(expression: Expr, symbol: ca.SX) -> Expr:
+    """``expression`` with ``symbol`` set to 0 (a float when nothing symbolic is left)."""
+    value = ca.substitute(ca.SX(expression), symbol, ca.SX(0))
+    return float(ca.evalf(value)) if value.is_constant() else value
 
 
-def cornering_stiffness(t, static_stiffness, static_load, load) -> Expr:
-    """K(F_z) = K_static g(F / F_p) / g(F_static / F_p) [N/rad]: equals K_static at the static load."""
-    reference = contact_load(static_load, static_load)
-    return static_stiffness * stiffness_shape(t, contact_load(load, static_load)) / stiffness_shape(t, reference)
+class AxleTyre(ABC):
+    """One tyre of an axle, on the left of the car: F_y(load, slip, camber) in the sheet's signs.
 
-
-def camber_stiffness(static_camber_stiffness, static_load, load) -> Expr:
-    """K_c(F_z) = K_c,static F / F_static [N/rad]: camber thrust proportional to load."""
-    return static_camber_stiffness * contact_load(load, static_load) / contact_load(static_load, static_load)
-
-
-def friction_coefficient(t, static_load, load) -> Expr:
-    """mu(F_z) = mu_0 (1 - k (F / F_static - 1)) [-] (Pacejka's linear friction load sensitivity)."""
-    ratio = contact_load(load, static_load) / contact_load(static_load, static_load)
-    return t.peak_friction * (1 - t.friction_load_sensitivity * (ratio - 1))
-
-
-def peak_force(t, static_load, load) -> Expr:
-    """D = mu(F_z) F [N]: the largest lateral force the tyre makes at this load."""
-    return friction_coefficient(t, static_load, load) * contact_load(load, static_load)
-
-
-def camber_slip(t, static_stiffness, static_camber_stiffness, static_load, load, camber) -> Expr:
-    """K_c gamma / K [rad]: the slip at which the tyre's camber thrust is cancelled."""
-    stiffness = cornering_stiffness(t, static_stiffness, static_load, load)
-    return camber_stiffness(static_camber_stiffness, static_load, load) * camber / stiffness
-
-
-def lateral_force(t, static_stiffness, static_camber_stiffness, static_load, load, slip, camber) -> Expr:
-    """F_y = D sin(C atan(B (beta - K_c gamma / K))), B = K / (C D) [N], one tyre.
-
-    Parameters
-    ----------
-    t
-        Tyre parameters (fields of `rolldesign.params.Tyre`).
-    static_stiffness, static_camber_stiffness
-        The vehicle's K and K_c of this axle [N/rad], reached at the static load.
-    static_load
-        Static tyre load of the axle [N].
-    load
-        This tyre's load F_z [N] (may be <= 0: then the force is ~0).
-    slip, camber
-        Tyre slip angle beta and camber to ground gamma [rad].
+    Arguments are SX expressions or floats: ``load`` F_z [N] (may be <= 0: then the force is ~0),
+    ``slip`` beta [rad] (positive makes positive, leftward force), ``camber`` gamma to ground [rad]
+    (positive = the wheel leans the way positive roll leans the body, to the right).
     """
-    stiffness = cornering_stiffness(t, static_stiffness, static_load, load)
-    peak = peak_force(t, static_load, load)
-    shape = t.shape_factor
-    b = stiffness / (shape * peak)
-    shift = camber_slip(t, static_stiffness, static_camber_stiffness, static_load, load, camber)
-    return peak * ca.sin(shape * ca.atan(b * (slip - shift)))
+
+    @abstractmethod
+    def lateral_force(self, load, slip, camber) -> Expr:
+        """F_y of one tyre [N]."""
+
+    def cornering_stiffness(self, load) -> Expr:
+        """K(F_z) = dF_y/dbeta at zero slip and camber [N/rad]."""
+        beta = ca.SX.sym("beta")
+        return _at_zero(ca.jacobian(self.lateral_force(load, beta, 0.0), beta), beta)
+
+    def camber_stiffness(self, load) -> Expr:
+        """K_c(F_z) = -dF_y/dgamma at zero slip and camber [N/rad] (camber thrust is -K_c gamma)."""
+        gamma = ca.SX.sym("gamma")
+        return _at_zero(-ca.jacobian(self.lateral_force(load, 0.0, gamma), gamma), gamma)
+
+    @abstractmethod
+    def peak_force(self, load, camber, direction: int = 1) -> Expr:
+        """The largest |F_y| the tyre makes at this load and camber in ``direction`` (+1 leftward, -1) [N]."""
+
+    @abstractmethod
+    def peak_slip(self, load, camber, direction: int = 1) -> Expr:
+        """The slip at which the force peaks in ``direction`` [rad] (exact or close: a Newton start)."""
 
 
-def peak_slip(t, static_stiffness, static_camber_stiffness, static_load, load, camber) -> Expr:
-    """The slip beta at which this tyre's force peaks (= D): K_c gamma / K + tan(pi / (2C)) / B [rad]."""
-    stiffness = cornering_stiffness(t, static_stiffness, static_load, load)
-    b = stiffness / (t.shape_factor * peak_force(t, static_load, load))
-    shift = camber_slip(t, static_stiffness, static_camber_stiffness, static_load, load, camber)
-    return shift + ca.tan(math.pi / (2 * t.shape_factor)) / b
+class MirroredTyre(AxleTyre):
+    """The mirror image of a left tyre, mounted on the right: F_R(beta, gamma) = -F_L(-beta, -gamma)."""
+
+    def __init__(self, left: AxleTyre) -> None:
+        self.left = left
+
+    def lateral_force(self, load, slip, camber) -> Expr:
+        return -self.left.lateral_force(load, -slip, -camber)
+
+    def cornering_stiffness(self, load) -> Expr:
+        """dF_R/dbeta at zero slip and camber is the left tyre's."""
+        return self.left.cornering_stiffness(load)
+
+    def camber_stiffness(self, load) -> Expr:
+        """-dF_R/dgamma at zero slip and camber is the left tyre's."""
+        return self.left.camber_stiffness(load)
+
+    def peak_force(self, load, camber, direction: int = 1) -> Expr:
+        return self.left.peak_force(load, -camber, -direction)
+
+    def peak_slip(self, load, camber, direction: int = 1) -> Expr:
+        return -self.left.peak_slip(load, -camber, -direction)
+
+
+class TyreKind(ABC):
+    """A tyre model: one axle's parameter vector and the `AxleTyre` it describes."""
+
+    #: The kind's name (the compiled model's kind).
+    name: str
+
+    @abstractmethod
+    def parameter_names(self) -> tuple[str, ...]:
+        """Names of one axle's parameters, in the order of the model's tyre vector."""
+
+    @abstractmethod
+    def axle_tyre(self, parameters: Mapping[str, Expr], vehicle, axle: str) -> AxleTyre:
+        """The left tyre of ``axle`` (``"front"``/``"rear"``) of ``vehicle`` with these parameters."""
+
+    def symbols(self, prefix: str) -> tuple[dict[str, ca.SX], ca.SX]:
+        """SX symbols of one axle's parameters (named ``<prefix>_<name>``) and their stacked vector."""
+        syms = {name: ca.SX.sym(f"{prefix}_{name}") for name in self.parameter_names()}
+        return syms, ca.vertcat(*syms.values())
+
+    def __repr__(self) -> str:
+        return f"<tyre kind {self.name}>"
+
+
+@dataclass(frozen=True)
+class CarTyres:
+    """The tyres of a car for the model: each axle's kind and parameters (SX symbols or numbers)."""
+
+    front_kind: TyreKind
+    front: Mapping[str, Any]
+    rear_kind: TyreKind
+    rear: Mapping[str, Any]
+
+    def axle_tyre(self, vehicle, axle: str) -> AxleTyre:
+        """The left tyre of ``axle`` of ``vehicle``."""
+        if axle not in AXLES:
+            raise ValueError(f"axle = {axle!r}: expected 'front' or 'rear'")
+        return getattr(self, f"{axle}_kind").axle_tyre(getattr(self, axle), vehicle, axle)
+
+    @classmethod
+    def symbolic(cls, front_kind: TyreKind, rear_kind: TyreKind) -> tuple[CarTyres, ca.SX]:
+        """SX symbols of both axles and the stacked tyre vector (front parameters, then rear)."""
+        front, front_vector = front_kind.symbols("tyre_front")
+        rear, rear_vector = rear_kind.symbols("tyre_rear")
+        return cls(front_kind, front, rear_kind, rear), ca.vertcat(front_vector, rear_vector)
