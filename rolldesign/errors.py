@@ -18,6 +18,10 @@ class InputError(RolldesignError, ValueError):
     """A value, key or file that cannot describe a car, a design or a study."""
 
 
+class InputWarning(UserWarning):
+    """An input that rolldesign corrected (e.g. a cornering stiffness that disagrees with the tyre file)."""
+
+
 class RollInstabilityError(RolldesignError, ValueError):
     """The body is statically unstable in roll: K_phi - m_S g h_s <= 0 (theory section 2)."""
 

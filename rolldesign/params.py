@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from .errors import InputError, suggest
+from .tir import MagicFormulaTyres
 from .units import shown, to_si
 
 #: An admissible-range check: a predicate (elementwise on numpy arrays too) and what it expects.
@@ -291,13 +292,15 @@ class Vehicle(_Validated):
         "rad/N", "rad/kN", "rear lateral-force compliance steer c_r", NON_NEGATIVE, default=0.0
     )
     gravity: float = _quantity("m/s**2", "m/s**2", "gravitational acceleration g", default=9.81)
-    #: The load-sensitive tyres (``[tyre]`` table, docs/tyres.md); None = the linear tyre of K, K_c above.
-    #: Not part of the numeric vehicle vector (`field_names`).
-    tyre: TyreModel | None = None
+    #: The nonlinear tyres (``[tyre]`` table, docs/tyres.md): load-sensitive (`TyreModel`) or Magic
+    #: Formula ``.tir`` files (`rolldesign.tir.MagicFormulaTyres`, whose K, K_c at the static loads
+    #: should be the fields above: `rolldesign.tyre_input.linear_car`); None = the linear tyre of K, K_c
+    #: above. Not part of the numeric vehicle vector (`field_names`).
+    tyre: TyreModel | MagicFormulaTyres | None = None
 
     def _check_consistency(self) -> None:
-        if self.tyre is not None and not isinstance(self.tyre, TyreModel):
-            raise InputError(f"vehicle.tyre = {self.tyre!r}: expected a TyreModel or None")
+        if self.tyre is not None and not isinstance(self.tyre, (TyreModel, MagicFormulaTyres)):
+            raise InputError(f"vehicle.tyre = {self.tyre!r}: expected a TyreModel, MagicFormulaTyres or None")
         over = np.asarray(self.sprung_mass > self.mass)
         if over.any():
             index, at = _first(over)

@@ -395,3 +395,25 @@ def _with_line(message: str, path: Path, sections: dict[str, _Section]) -> str:
         if key and key.group(0) in section.entries:
             return f"{path}:{section.entries[key.group(0)].line}: {rest}"
     return message
+
+
+@dataclass(frozen=True)
+class MagicFormulaTyres:
+    """The ``.tir`` tyres of both axles (``[tyre] file = ...`` or ``[tyre.front]``/``[tyre.rear]``)."""
+
+    front: MagicFormulaCoefficients
+    rear: MagicFormulaCoefficients
+
+    def __post_init__(self) -> None:
+        for axle in ("front", "rear"):
+            if not isinstance(getattr(self, axle), MagicFormulaCoefficients):
+                raise InputError(f"tyre.{axle} = {getattr(self, axle)!r}: expected the coefficients of read_tir")
+
+    @property
+    def families(self) -> tuple[str, str]:
+        """The equation families (``"5.2"``/``"6.1"``) of the front and the rear tyre."""
+        return self.front.family, self.rear.family
+
+    def values(self) -> list[float]:
+        """Front then rear parameters, each in `parameter_names` order (the model's tyre vector)."""
+        return [*self.front.values(), *self.rear.values()]

@@ -14,8 +14,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from functools import cache
+from typing import Any
 
 import casadi as ca
+import numpy as np
 
 from ..tir import MagicFormulaCoefficients, parameter_names
 from .geometry import Expr
@@ -208,3 +211,29 @@ MAGIC_FORMULA_61 = MagicFormulaKind("6.1")
 def kind_of(coefficients: MagicFormulaCoefficients) -> MagicFormulaKind:
     """The kind that evaluates a file's coefficients."""
     return MAGIC_FORMULA_52 if coefficients.family == "5.2" else MAGIC_FORMULA_61
+
+
+@cache
+def _stiffness_function(family: str) -> ca.Function:
+    """(F_z, parameters) -> (K, K_c) of one tyre at zero slip and camber, sheet signs (MF.0)."""
+    kind = MAGIC_FORMULA_52 if family == "5.2" else MAGIC_FORMULA_61
+    syms, vector = kind.symbols("p")
+    t = kind.axle_tyre(syms, None, "front")
+    load = ca.SX.sym("load")
+    return ca.Function("mf_stiffness", [load, vector], [t.cornering_stiffness(load), t.camber_stiffness(load)])
+
+
+def stiffnesses(coefficients: MagicFormulaCoefficients, load) -> tuple[Any, Any]:
+    """Cornering and camber stiffness K(F_z) = dF_y/dbeta, K_c(F_z) = -dF_y/dgamma at zero slip and camber
+    [N/rad] of a ``.tir`` tyre at the tyre load(s) ``load`` [N] (a float or a numpy array: same shape).
+
+    The linear car of a Magic Formula tyre has these at each axle's static tyre load; a load case takes
+    them at its own loads from the same curve.
+    """
+    function = _stiffness_function(coefficients.family)
+    loads = np.asarray(load, dtype=float)
+    flat = loads.ravel()
+    k, kc = (np.asarray(x).ravel() for x in function.map(max(flat.size, 1))(flat, coefficients.values()))
+    if loads.ndim == 0:
+        return float(k[0]), float(kc[0])
+    return k.reshape(loads.shape), kc.reshape(loads.shape)
