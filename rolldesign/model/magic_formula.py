@@ -195,6 +195,7 @@ class MagicFormulaKind(TyreKind):
             raise ValueError(f"family = {family!r}: expected '5.2' or '6.1'")
         self.family = family
         self.name = "magic_formula_" + family.replace(".", "")
+        self.defines_stiffness = True
 
     def parameter_names(self) -> tuple[str, ...]:
         return parameter_names(self.family)

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from types import SimpleNamespace
 
 import casadi as ca
 
@@ -105,6 +106,21 @@ def car_tyres(t) -> tyre.CarTyres:
     names = kind.parameter_names()
     front, rear = ({name: getattr(axle, name) for name in names} for axle in (t.front, t.rear))
     return tyre.CarTyres(kind, front, kind, rear)
+
+
+def linear_car(v, t):
+    """``v`` with the cornering and camber stiffness of each axle whose tyre defines them (a ``.tir``
+    file) replaced by the tyre's K(F_z,static), K_c(F_z,static) at zero slip and camber (docs/tyres.md):
+    the linear car of the tyres, for every metric of such a car (a namespace; SX or floats)."""
+    tyres = car_tyres(t)
+    fields = {name: getattr(v, name) for name in v.field_names()} if hasattr(v, "field_names") else dict(vars(v))
+    for axle in AXLES:
+        if getattr(tyres, f"{axle}_kind").defines_stiffness:
+            left = tyres.axle_tyre(v, axle)
+            static = getattr(geometry, f"static_wheel_load_{axle}")(v)
+            fields[f"cornering_stiffness_{axle}"] = left.cornering_stiffness(static)
+            fields[f"camber_stiffness_{axle}"] = left.camber_stiffness(static)
+    return SimpleNamespace(**fields)
 
 
 def axle_state(v, d, t, axle: str, a_y) -> AxleState:

@@ -122,6 +122,9 @@ class TyreKind(ABC):
 
     #: The kind's name (the compiled model's kind).
     name: str
+    #: True when the tyre defines the car's linear stiffnesses (a ``.tir`` file: K, K_c at the static
+    #: load are the curve's); False when the curve is normalised to the vehicle's K, K_c.
+    defines_stiffness: bool = False
 
     @abstractmethod
     def parameter_names(self) -> tuple[str, ...]:
