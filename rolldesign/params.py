@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from .errors import InputError, suggest
-from .tir import MagicFormulaTyres
+from .mf_coefficients import MagicFormulaTyres
 from .units import shown, to_si
 
 #: An admissible-range check: a predicate (elementwise on numpy arrays too) and what it expects.
