@@ -51,7 +51,8 @@ def _needed(kind: str, wanted: tuple[str, ...]) -> tuple[str, ...]:
     """The metrics to compute: those asked for and those the flags read."""
     extra = ["effective_roll_stiffness", "equivalent_stability_factor", "natural_frequency_squared"]
     if TRANSIENT_METRICS & set(wanted):
-        extra += ["reduced_roll_inertia", "mode_residual", "max_real_eigenvalue"]
+        extra += ["reduced_roll_inertia", "mode_residual", "max_real_eigenvalue", "yaw_mode_participation"]
+        extra += ["yaw_damping_ratio", "roll_damping_ratio"]
     if kind == "load_sensitive":
         extra += ["lateral_acceleration_limit", "limit_balance", *_WHEEL_LOADS]
     return tuple(dict.fromkeys((*wanted, *extra)))
