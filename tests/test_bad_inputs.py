@@ -380,7 +380,11 @@ API_CASES = [
     ("replace typo", lambda: DESIGN.replace(roll_stifness_front=1), r"design: unknown field 'roll_stifness_front' \(d"),
     ("unknown field", lambda: rd.Design(**DESIGN.to_dict(), camber_front=1), r"design: unknown field 'camber_front'"),
     ("missing field", lambda: rd.Vehicle(mass=1500), r"vehicle: missing field 'sprung_mass' \(sprung \(body\) mass"),
-    ("tyre type", lambda: VEHICLE.replace(tyre="pacejka"), r"vehicle\.tyre = 'pacejka': expected a TyreModel, MagicFormulaTyres or None"),
+    (
+        "tyre type",
+        lambda: VEHICLE.replace(tyre="pacejka"),
+        r"vehicle\.tyre = 'pacejka': expected a TyreModel, MagicFormulaTyres or None",
+    ),
     ("load type", lambda: rd.load(None), r"path = None: expected the path of a TOML file"),
     ("load_study type", lambda: load_study(3), r"path = 3: expected the path of a TOML file"),
     ("variable bounds", lambda: Variable("roll_steer_rear", 0.2, 0.1), r"= \[0\.2, 0\.1\]: expected lower < upper"),
