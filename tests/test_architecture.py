@@ -27,7 +27,7 @@ MAX_LINES = 400
 #: explicit rules below only; give it its layer here.
 LAYERS = (
     ("base", ("errors", "units", "interrupts", "output", "vectorize")),
-    ("inputs", ("params", "files", "suspension", "suspension.*")),
+    ("inputs", ("params", "plausibility", "files", "suspension", "suspension.*")),
     ("equations", ("model.*",)),
     (
         "registry",
