@@ -163,6 +163,17 @@ def _cmd_handling(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_tyre(args: argparse.Namespace) -> int:
+    from .analysis.tyre_data import tyre_report
+    from .plots.tyre import save_tyre_figure
+
+    curves, text = tyre_report(args.file, args.loads)
+    print(text)
+    if args.out:
+        print(f"wrote {save_tyre_figure(curves, args.out)}")
+    return 0
+
+
 #: Most a_y values a handling diagram may have (each is a steady-state solve).
 MAX_POINTS = 100_000
 
@@ -282,6 +293,12 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"number of a_y values (default {DEFAULT_POINTS})",
     )
     hd.set_defaults(run=_cmd_handling)
+
+    ty = commands.add_parser("tyre", parents=[debug], help="a .tir tyre: stiffness and friction by load, F_y curves")
+    ty.add_argument("file", help="Magic Formula tyre property file (.tir: MF 5.2 / PAC2002, MF 6.1 / 6.2; SI)")
+    ty.add_argument("--out", metavar="DIR", help="write tyre.png (F_y against slip at each load) to DIR")
+    ty.add_argument("--loads", nargs="+", type=_quantity, metavar="LOAD", help="N or '4 kN' (default: 0.5-1.5 FNOMIN)")
+    ty.set_defaults(run=_cmd_tyre)
     return parser
 
 

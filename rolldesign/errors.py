@@ -18,10 +18,6 @@ class InputError(RolldesignError, ValueError):
     """A value, key or file that cannot describe a car, a design or a study."""
 
 
-class InputWarning(UserWarning):
-    """An input that rolldesign corrected (e.g. a cornering stiffness that disagrees with the tyre file)."""
-
-
 class RollInstabilityError(RolldesignError, ValueError):
     """The body is statically unstable in roll: K_phi - m_S g h_s <= 0 (theory section 2)."""
 
@@ -48,6 +44,10 @@ class RolldesignWarning(UserWarning):
     The CLI prints each as one line on stderr (``--quiet`` silences them); a script can silence or
     escalate them with the `warnings` module (``warnings.simplefilter("error", RolldesignWarning)``).
     """
+
+
+class InputWarning(RolldesignWarning):
+    """An input that rolldesign corrected (e.g. a cornering stiffness that disagrees with its tyre file)."""
 
 
 class PlausibilityWarning(RolldesignWarning):

@@ -10,9 +10,11 @@ from pathlib import Path
 from typing import Any, TypeVar
 
 from .errors import InputError, suggest
+from .mf_coefficients import MagicFormulaTyres
 from .params import Design, Tyre, TyreModel, Vehicle, checked_value, is_required
 from .plausibility import check_fields
 from .suspension import DERIVED, Suspension, suspension_from_table
+from .tyre_input import complete_vehicle, is_file_table, read_tyre_files, with_tyre_stiffnesses
 
 T = TypeVar("T", Vehicle, Design)
 
@@ -172,21 +174,31 @@ def vehicle_and_design(data: Mapping[str, Any], source: str) -> tuple[Vehicle, D
     return vehicle, design
 
 
-def car_parts(data: Mapping[str, Any], source: str) -> tuple[Vehicle, Design, Suspension | None]:
+def car_parts(
+    data: Mapping[str, Any], source: str, base: Path | None = None
+) -> tuple[Vehicle, Design, Suspension | None]:
     """`Vehicle`, `Design` and `Suspension` (None without ``[suspension]``) of a parsed file.
 
     An axle's hardware (theory section 12) determines some of its roll parameters, which ``[design]``
     may then not also give; the unsprung masses go into the vehicle and ``sprung_mass`` follows from
-    (12.14) (if it is also given it must agree to within `SPRUNG_MASS_ROUNDING`).
+    (12.14) (if it is also given it must agree to within `SPRUNG_MASS_ROUNDING`). A ``[tyre]`` table
+    with ``file = ...`` (paths relative to ``base``) gives Magic Formula tyres, whose stiffnesses at the
+    static loads are the vehicle's (`rolldesign.tyre_input`).
     """
     for table in ("vehicle", "design"):
         if table not in data:
             raise InputError(f"{source}: missing table [{table}]")
     try:
         suspension = suspension_from_table(data["suspension"]) if "suspension" in data else None
-        vehicle = build(Vehicle, _vehicle_table(data["vehicle"], suspension), "vehicle")
+        table = _vehicle_table(data["vehicle"], suspension)
+        tyres = read_tyre_files(data["tyre"], base) if is_file_table(data.get("tyre")) else None
+        if tyres is not None and isinstance(table, Mapping):
+            table = with_tyre_stiffnesses(table, tyres, f"{source}: [vehicle]")
+        vehicle = build(Vehicle, table, "vehicle")
         warn_implausible(vehicle, f"{source}: vehicle")
-        if "tyre" in data:
+        if tyres is not None:
+            vehicle = vehicle.replace(tyre=tyres)
+        elif "tyre" in data:
             vehicle = vehicle.replace(tyre=build_tyres(data["tyre"]))
         design = build(Design, _design_table(data["design"], suspension, vehicle), "design")
         warn_implausible(design, f"{source}: design")
@@ -247,12 +259,16 @@ def check_not_derived(key: str, suspension: Suspension | None, where: str) -> No
         )
 
 
-def overridden(vehicle: Vehicle, design: Design, data: Mapping[str, Any]) -> tuple[Vehicle, Design]:
+def overridden(
+    vehicle: Vehicle, design: Design, data: Mapping[str, Any], base: Path | None = None
+) -> tuple[Vehicle, Design]:
     """``vehicle`` and ``design`` with the partial ``[vehicle]``, ``[tyre]`` and ``[design]`` tables of
     ``data`` applied (each key checked: an unknown one is an `InputError` naming the nearest).
 
     A ``[tyre]`` table overrides the car's tyres key by key (`build_tyres`); on a car without tyres it
-    must be complete, and makes the car load-sensitive.
+    must be complete, and makes the car load-sensitive; ``file = ...`` (relative to ``base``) puts the
+    car on Magic Formula tyres. A car on ``.tir`` tyres gets its stiffnesses from them again at its new
+    static loads (`rolldesign.tyre_input.complete_vehicle`).
     """
     changes: dict[str, dict[str, Any]] = {}
     for name, cls in (("vehicle", Vehicle), ("design", Design)):
@@ -262,17 +278,23 @@ def overridden(vehicle: Vehicle, design: Design, data: Mapping[str, Any]) -> tup
                 raise InputError(f"[{name}] must be a table of key = value pairs, got {table!r}")
             check_keys(table, cls.field_names(), f"[{name}]")
             changes[name] = dict(table)
-    if "tyre" in data:
+    if is_file_table(data.get("tyre")):
+        changes.setdefault("vehicle", {})["tyre"] = read_tyre_files(data["tyre"], base)
+    elif "tyre" in data:
+        if isinstance(vehicle.tyre, MagicFormulaTyres):
+            raise InputError("[tyre]: the car's tyres are .tir files: override them with file = ...")
         changes.setdefault("vehicle", {})["tyre"] = build_tyres(data["tyre"], vehicle.tyre)
     if "vehicle" in changes:
         vehicle = vehicle.replace(**changes["vehicle"])
+        if isinstance(vehicle.tyre, MagicFormulaTyres):
+            vehicle = complete_vehicle(vehicle, data.get("vehicle", {}), "[vehicle]")
     if "design" in changes:
         design = design.replace(**changes["design"])
     return vehicle, design
 
 
 def _overridden_with_hardware(
-    vehicle: Vehicle, design: Design, suspension: Suspension | None, data: Mapping[str, Any]
+    vehicle: Vehicle, design: Design, suspension: Suspension | None, data: Mapping[str, Any], base: Path | None = None
 ) -> tuple[Vehicle, Design]:
     """`overridden`, for a car whose hardware (theory section 12) sets some of its fields.
 
@@ -281,7 +303,7 @@ def _overridden_with_hardware(
     the hardware implies.
     """
     if suspension is None:
-        return overridden(vehicle, design, data)
+        return overridden(vehicle, design, data, base)
     table = data.get("design")
     if isinstance(table, Mapping):
         for key in table:
@@ -291,7 +313,7 @@ def _overridden_with_hardware(
     table = data.get("vehicle")
     if unsprung and isinstance(table, Mapping):
         data = {**data, "vehicle": _vehicle_table({"mass": vehicle.mass, **table}, suspension)}
-    vehicle, design = overridden(vehicle, design, data)
+    vehicle, design = overridden(vehicle, design, data, base)
     return vehicle, design.replace(**{key: float(value) for key, value in suspension.design_fields(vehicle).items()})
 
 
@@ -316,7 +338,7 @@ def car_and_suspension_of(
     Overrides next to ``car = ...`` may not change what the car's hardware determines.
     """
     if "car" not in data:
-        return car_parts(data, source)
+        return car_parts(data, source, base)
     if not isinstance(data["car"], str):
         raise InputError(f"{source}: car = {data['car']!r}: expected the path of a car file (a string)")
     car_path = Path(data["car"])
@@ -330,7 +352,7 @@ def car_and_suspension_of(
         raise InputError(f"{source}: car = {data['car']!r}: names a file that names this one (a loop of car = ...)")
     vehicle, design, suspension = car_and_suspension_of(car_data, str(car_path), car_path.parent, (*_within, resolved))
     try:
-        vehicle, design = _overridden_with_hardware(vehicle, design, suspension, data)
+        vehicle, design = _overridden_with_hardware(vehicle, design, suspension, data, base)
     except InputError as exc:
         raise InputError(f"{source}: {exc}") from None
     for name, obj in (("vehicle", vehicle), ("design", design)):  # what this file sets (the car file warned)

@@ -20,10 +20,11 @@ from typing import Any
 import numpy as np
 
 from .errors import InputError, InputWarning
+from .mf_coefficients import MagicFormulaTyres
 from .model.geometry import static_wheel_load_front, static_wheel_load_rear
 from .model.magic_formula import stiffnesses
 from .params import Vehicle, checked_value, is_required
-from .tir import MagicFormulaTyres, read_tir
+from .tir import read_tir
 
 AXLES = ("front", "rear")
 #: Largest relative difference between a given stiffness and the tyre file's that is accepted silently.
@@ -141,6 +142,18 @@ def with_tyre_stiffnesses(table: Mapping[str, Any], tyres: MagicFormulaTyres, wh
             _check_agreement(name, given, value, loads[name.rpartition("_")[2]], where)
         result[name] = value
     return result
+
+
+def complete_vehicle(vehicle: Vehicle, given: Mapping[str, Any], where: str = "[vehicle]") -> Vehicle:
+    """`linear_car` of a vehicle on ``.tir`` tyres, checking the stiffnesses ``given`` (a table that was
+    applied to it) against the tyres' (within 1 %, else a one-line `InputWarning`)."""
+    derived = tyre_stiffnesses(vehicle, vehicle.tyre)
+    loads = _static_loads(vehicle)
+    for name, value in derived.items():
+        if name in given:
+            given_value = checked_value(Vehicle, name, given[name], f"vehicle.{name}")
+            _check_agreement(name, given_value, value, loads[name.rpartition("_")[2]], where)
+    return vehicle.replace(**derived)
 
 
 def linear_car(vehicle: Vehicle) -> Vehicle:

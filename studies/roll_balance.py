@@ -1,5 +1,5 @@
 """Roll-balance study: understeer gradient at 0.3 g and 0.6 g against the roll-stiffness split,
-for a linear tyre and a load-sensitive tyre (Abe 6.3.1; theory sections 4 and 9).
+for a linear tyre, a load-sensitive tyre and a Magic Formula tyre (Abe 6.3.1; theory sections 4 and 9).
 
 Run: python studies/roll_balance.py [--out DIR]      (default DIR: studies/out/roll_balance)
 
@@ -7,7 +7,10 @@ The same car (`sedan.toml` and `sedan_tyres.toml` differ only by the [tyre] tabl
 roll stiffness fixed. With the linear tyre the split does not appear in the model at all (A' sees
 K_phi only as a total), so the curves are flat; with the load-sensitive tyre a larger front share
 moves more load transfer to the front axle, whose tyres then lose more grip: understeer grows, and
-more so at 0.6 g than at 0.3 g. The sweep is one vectorised evaluation per tyre and a_y.
+more so at 0.6 g than at 0.3 g. `sedan_mf.toml` is the same car on the Magic Formula tyre of
+`passenger_205_55R16.tir` (docs/tyres.md): its linear stiffnesses are the file's at the static loads,
+and its curves show the same mechanism with supplier-style tyre data. The sweep is one vectorised
+evaluation per tyre and a_y.
 """
 
 from __future__ import annotations
@@ -39,12 +42,13 @@ def main() -> None:
     cars = {
         "linear tyre": rd.load(examples / "sedan.toml"),
         "load-sensitive tyre": rd.load(examples / "sedan_tyres.toml"),
+        "Magic Formula tyre (.tir)": rd.load(examples / "sedan_mf.toml"),
     }
     splits = np.linspace(0.40, 0.75, 36)
     total = cars["linear tyre"][1].roll_stiffness_total
     data: dict[str, dict[str, list[float]]] = {}
     fig, ax = plt.subplots(figsize=(7, 4.8))
-    for (label, (vehicle, design)), colour in zip(cars.items(), ("0.4", "C0")):
+    for (label, (vehicle, design)), colour in zip(cars.items(), ("0.4", "C0", "C3")):
         for a_g, style in ((0.3, "--"), (0.6, "-")):
             # front stiffness swept with the rear following, so the total stays fixed: one bulk evaluation
             front = total * splits
@@ -68,7 +72,7 @@ def main() -> None:
     write_json(folder / "roll_balance.json", {"split": splits.tolist(), "understeer_gradient_deg_per_g": data})
     for key, values in data.items():
         print(
-            f"{key:32s} understeer {values[0]:6.3f} deg/g at {100 * splits[0]:.0f} % front -> "
+            f"{key:38s} understeer {values[0]:6.3f} deg/g at {100 * splits[0]:.0f} % front -> "
             f"{values[-1]:6.3f} deg/g at {100 * splits[-1]:.0f} %"
         )
     print(f"wrote {folder / 'roll_balance.png'} and {folder / 'roll_balance.json'}")

@@ -27,7 +27,9 @@ MAX_LINES = 400
 #: explicit rules below only; give it its layer here.
 LAYERS = (
     ("base", ("errors", "units", "interrupts", "output", "vectorize")),
-    ("inputs", ("params", "plausibility", "files", "suspension", "suspension.*")),
+    # a .tir file and the tyre equations the car inputs read their linear stiffnesses from (docs/tyres.md)
+    ("tyre data", ("mf_coefficients", "tir", "model.geometry", "model.tyre", "model.magic_formula")),
+    ("inputs", ("params", "plausibility", "files", "tyre_input", "suspension", "suspension.*")),
     ("equations", ("model.*",)),
     (
         "registry",
@@ -209,8 +211,10 @@ def test_explicit_layer_rules():
             assert reaches(module, ("cli",)) == [], module
         if module.startswith(("analysis", "optimization")):
             assert [t for t in reaches(module, ("plots", "cli")) if (module, t) not in FIGURE_METHODS] == [], module
-    equations = [m for m in edges if m.startswith("model.") and layer_of(m) == 2]
-    assert {"model.geometry", "model.three_dof", "model.nonlinear", "model.guards"} <= set(equations)
+    equations = [m for m in edges if m.startswith("model.") and LAYERS[layer_of(m)][0] == "equations"]
+    assert {"model.handling", "model.three_dof", "model.nonlinear", "model.guards"} <= set(equations)
+    # the static loads and the tyre equations sit below the car inputs, which read stiffnesses off .tir files
+    assert {LAYERS[layer_of(m)][0] for m in ("model.geometry", "model.magic_formula", "tir")} == {"tyre data"}
 
 
 def test_the_analyses_and_the_optimiser_load_without_the_figures():

@@ -64,7 +64,7 @@ class HandlingDiagram:
         Column name (`COLUMNS`) -> array: steer angle, delta - l/R and slip angles [rad], local
         understeer gradient [rad per m/s^2], roll angle [rad], inner wheel loads [N].
     kind
-        Tyre model: "linear" or "load_sensitive".
+        Tyre model: "linear", "load_sensitive" or a Magic Formula kind ("magic_formula_61", ...).
     linear_understeer_gradient
         A' l at a_y = 0 [rad per m/s^2]: the slope of the linear model's straight line.
     lateral_acceleration_limit

@@ -21,36 +21,36 @@ import casadi as ca
 
 from ..errors import InputError
 from ..interrupts import deferred_interrupt
+from ..mf_coefficients import MagicFormulaTyres
 from ..params import Vehicle
 from . import nonlinear
 from .metric import expression_of, steady_state
 from .registry import METRICS, TYRE_METRICS, Metric
-from .symbols import symbols, tyre_symbols
+from .symbols import MAGIC_FORMULA_KINDS, magic_formula_kind, symbols, tyre_inputs
 
-#: The tyre model kinds and their metric registries, in display order.
-KINDS = ("linear", "load_sensitive")
+#: The tyre model kinds and their metric registries, in display order. The Magic Formula kinds
+#: (``.tir`` files, docs/tyres.md) are named for the front and rear files' equation families.
+KINDS = ("linear", "load_sensitive", *MAGIC_FORMULA_KINDS)
 
 
 def registry(kind: str = "linear") -> dict[str, Metric]:
     """Name -> `Metric` of one tyre model kind (the load-sensitive kind: linear names first, then new ones)."""
     if kind == "linear":
         return dict(METRICS)
-    if kind == "load_sensitive":
+    if kind in KINDS:  # a nonlinear tyre: the same metrics whatever the curve
         return {name: TYRE_METRICS.get(name, metric) for name, metric in METRICS.items()} | TYRE_METRICS
     raise InputError(f"tyre model kind {kind!r}: expected one of {', '.join(KINDS)}")
 
 
 def _tyre_inputs(kind: str) -> tuple[object, ca.SX]:
     """Tyre namespace and tyre vector symbol of a kind (an empty 0x1 vector for the linear kind)."""
-    if kind == "linear":
-        return None, ca.SX(0, 1)
-    return tyre_symbols()
+    return tyre_inputs(kind)
 
 
 @cache
 def expressions(kind: str = "linear") -> dict[str, ca.SX]:
     """SX expression of every metric of a tyre model kind in the model symbols (built once)."""
-    return {name: expression_of(metric) for name, metric in registry(kind).items()}
+    return {name: expression_of(metric, kind) for name, metric in registry(kind).items()}
 
 
 @cache
@@ -58,7 +58,7 @@ def _steady_state(kind: str) -> nonlinear.SteadyState | None:
     """The symbolic load-sensitive steady state (None for linear tyres): one graph, shared by every
     metric that reads it and by the convergence residuals `evaluate` checks."""
     tyre, _ = _tyre_inputs(kind)
-    return None if tyre is None else steady_state()
+    return None if tyre is None else steady_state(kind)
 
 
 @dataclass(frozen=True)
@@ -116,9 +116,14 @@ def tyre_kind(vehicle: Vehicle) -> str:
     """Which tyre model describes this car.
 
     ``"linear"``: the per-tyre K, K_c of the `Vehicle`; ``"load_sensitive"``: the car has a
-    ``[tyre]`` table (``vehicle.tyre``, docs/tyres.md).
+    ``[tyre]`` table (``vehicle.tyre``, docs/tyres.md); ``"magic_formula_61"`` & co: ``.tir`` tyres
+    (`MagicFormulaTyres`, named for the front and rear files' MF versions).
     """
-    return "linear" if vehicle.tyre is None else "load_sensitive"
+    if vehicle.tyre is None:
+        return "linear"
+    if isinstance(vehicle.tyre, MagicFormulaTyres):
+        return magic_formula_kind(*vehicle.tyre.families)
+    return "load_sensitive"
 
 
 def tyre_values(vehicle: Vehicle) -> list[float]:

@@ -53,7 +53,7 @@ def _needed(kind: str, wanted: tuple[str, ...]) -> tuple[str, ...]:
     if TRANSIENT_METRICS & set(wanted):
         extra += ["reduced_roll_inertia", "mode_residual", "max_real_eigenvalue", "yaw_mode_participation"]
         extra += ["yaw_damping_ratio", "roll_damping_ratio"]
-    if kind == "load_sensitive":
+    if kind != "linear":
         extra += ["lateral_acceleration_limit", "limit_balance", *_WHEEL_LOADS]
     return tuple(dict.fromkeys((*wanted, *extra)))
 
@@ -181,7 +181,7 @@ def evaluate(
         result = {name: np.broadcast_to(raw[name], shape) for name in wanted}
         return result | {name: np.broadcast_to(np.asarray(flag, dtype=float), shape) for name, flag in flags.items()}
     check_roll_stability(float(raw["effective_roll_stiffness"]))
-    if kind == "load_sensitive":
+    if kind != "linear":
         raise_for_steady_state(float(a_y), raw, flags)
     result = {name: float(raw[name]) for name in wanted}
     for name in CONDITIONAL & set(wanted):

@@ -72,7 +72,7 @@ def compute_flags(raw: dict, kind: str, wanted, speed, residuals: np.ndarray, a_
     blank(["natural_frequency", "damping_ratio"], oscillatory)
     if TRANSIENT_METRICS & set(wanted):
         flags |= _transient_flags(raw)
-    if kind == "load_sensitive":
+    if kind != "linear":
         slip, limit, curvature = residuals[:2], residuals[2:6], residuals[6:]
         limit_ok = np.all(np.abs(limit) < CONVERGENCE_TOLERANCE, axis=0) & np.all(curvature < 0, axis=0)
         exists = np.abs(a_y) <= raw["lateral_acceleration_limit"]

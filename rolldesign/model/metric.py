@@ -15,7 +15,7 @@ from functools import cache
 import casadi as ca
 
 from . import nonlinear
-from .symbols import symbols, tyre_symbols
+from .symbols import MAGIC_FORMULA_KINDS, symbols, tyre_inputs
 
 
 @dataclass(frozen=True)
@@ -55,17 +55,30 @@ GRADIENT = "rad/(m/s**2)"
 
 
 @cache
-def steady_state() -> nonlinear.SteadyState:
-    """The symbolic load-sensitive steady state in the model symbols: one graph, shared by every
-    tyre metric that reads it and by the convergence residuals `evaluate` checks (built once)."""
+def vehicle_symbols(kind: str = "linear"):
+    """The vehicle every metric of a kind is written in: the model symbols, except that on Magic Formula
+    tyres the cornering and camber stiffnesses are the tyres' at the static loads (`nonlinear.linear_car`),
+    so every car (and every element of a bulk evaluation) has the linear car of its own tyre loads."""
     s = symbols()
-    tyre, _ = tyre_symbols()
-    return nonlinear.SteadyState(s.vehicle, s.design, tyre, s.lateral_acceleration)
+    if kind not in MAGIC_FORMULA_KINDS:
+        return s.vehicle
+    return nonlinear.linear_car(s.vehicle, tyre_inputs(kind)[0])
 
 
 @cache
-def expression_of(metric: Metric) -> ca.SX:
-    """SX expression of one metric in the model symbols (built once per process)."""
+def steady_state(kind: str = "load_sensitive") -> nonlinear.SteadyState:
+    """The symbolic steady state of a nonlinear tyre kind in the model symbols: one graph, shared by
+    every tyre metric that reads it and by the convergence residuals `evaluate` checks (built once)."""
     s = symbols()
-    args = (s.vehicle, s.design, s.speed, s.lateral_acceleration)
-    return ca.SX(metric.expression(*args, steady_state()) if metric.tyre else metric.expression(*args))
+    tyre, _ = tyre_inputs(kind)
+    return nonlinear.SteadyState(vehicle_symbols(kind), s.design, tyre, s.lateral_acceleration)
+
+
+@cache
+def expression_of(metric: Metric, kind: str | None = None) -> ca.SX:
+    """SX expression of one metric in the model symbols (built once per process), for tyre kind ``kind``
+    (default: load-sensitive for a tyre metric, else linear)."""
+    kind = kind or ("load_sensitive" if metric.tyre else "linear")
+    s = symbols()
+    args = (vehicle_symbols(kind), s.design, s.speed, s.lateral_acceleration)
+    return ca.SX(metric.expression(*args, steady_state(kind)) if metric.tyre else metric.expression(*args))

@@ -9,12 +9,14 @@ object with those attributes.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache, lru_cache
 from types import SimpleNamespace
 
 import casadi as ca
 
 from ..params import Design, Tyre, Vehicle
+from .magic_formula import MAGIC_FORMULA_52, MAGIC_FORMULA_61
+from .tyre import CarTyres
 
 
 @dataclass(frozen=True)
@@ -67,3 +69,33 @@ def tyre_symbols() -> tuple[SimpleNamespace, ca.SX]:
         axles[axle] = SimpleNamespace(**dict(zip(names, syms)))
         vectors.extend(syms)
     return SimpleNamespace(**axles), ca.vertcat(*vectors)
+
+
+#: The Magic Formula tyre kinds: name -> equation families of the front and the rear ``.tir`` file.
+MAGIC_FORMULA_KINDS = {
+    "magic_formula_52": ("5.2", "5.2"),
+    "magic_formula_61": ("6.1", "6.1"),
+    "magic_formula_52_61": ("5.2", "6.1"),
+    "magic_formula_61_52": ("6.1", "5.2"),
+}
+_FAMILY_KINDS = {"5.2": MAGIC_FORMULA_52, "6.1": MAGIC_FORMULA_61}
+
+
+def magic_formula_kind(front_family: str, rear_family: str) -> str:
+    """The kind name of a car whose front and rear ``.tir`` files are of these families."""
+    return next(name for name, families in MAGIC_FORMULA_KINDS.items() if families == (front_family, rear_family))
+
+
+@cache
+def tyre_inputs(kind: str) -> tuple[object, ca.SX]:
+    """The tyres of a kind in symbols and their stacked vector (the compiled model's ``tyre`` input).
+
+    ``"linear"``: (None, an empty 0x1 vector); ``"load_sensitive"``: `tyre_symbols`; a Magic Formula
+    kind: a `tyre.CarTyres` of the two axles' `rolldesign.mf_coefficients.parameter_names` (front, then rear).
+    """
+    if kind == "linear":
+        return None, ca.SX(0, 1)
+    if kind == "load_sensitive":
+        return tyre_symbols()
+    front, rear = MAGIC_FORMULA_KINDS[kind]
+    return CarTyres.symbolic(_FAMILY_KINDS[front], _FAMILY_KINDS[rear])

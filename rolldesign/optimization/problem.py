@@ -62,7 +62,7 @@ class Structure:
         if any(name in MODE_METRICS or name in RESPONSE_METRICS for name in reads):
             guards.append(("inertia", None))
         guards += [("stable", i) for i, name in enumerate(reads) if name in RESPONSE_METRICS]
-        if self.kind == "load_sensitive":
+        if self.kind != "linear":
             guards += [("limit", i) for i in range(len(reads))]
         return tuple(guards)
 

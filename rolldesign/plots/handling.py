@@ -24,7 +24,9 @@ def handling_diagram_figure(diagram: HandlingDiagram):
     a_g = diagram.lateral_acceleration / g
     fig = Figure(figsize=(8.4, 4.8), layout="constrained")
     ax = fig.add_subplot()
-    label = "load-sensitive tyres" if diagram.kind == "load_sensitive" else "linear tyres"
+    label = {"linear": "linear tyres", "load_sensitive": "load-sensitive tyres"}.get(
+        diagram.kind, "Magic Formula tyres"
+    )
     ax.plot(a_g, np.degrees(diagram.values["understeer_angle"]), color="C0", lw=2, label=label)
     span = np.array([min(0.0, a_g.min()), max(0.0, a_g.max())])
     gradient = convert(diagram.linear_understeer_gradient, "rad/(m/s**2)", "deg/g")

@@ -11,8 +11,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from ..analysis.tyre_curves import TyreCurves  # noqa: E402
-from ..output import save_figure  # noqa: E402
+from ..analysis.tyre_data import TyreCurves  # noqa: E402
+from ..output import output_folder, save_figure  # noqa: E402
 
 
 def tyre_figure(curves: TyreCurves):
@@ -51,5 +51,5 @@ def tyre_figure(curves: TyreCurves):
 
 
 def save_tyre_figure(curves: TyreCurves, out: str | Path) -> Path:
-    """Write ``out/tyre.png`` (atomically) and return its path; ``out`` must exist."""
-    return save_figure(tyre_figure(curves), Path(out) / "tyre.png", dpi=120)
+    """Write ``out/tyre.png`` (atomically; ``out`` is created if needed) and return its path."""
+    return save_figure(tyre_figure(curves), output_folder(out) / "tyre.png", dpi=120)

@@ -18,7 +18,8 @@ import numpy as np
 
 from ..errors import InputError
 from ..model import magic_formula
-from ..tir import MagicFormulaCoefficients
+from ..tir import MagicFormulaCoefficients, read_tir
+from ..units import to_si
 
 #: Default loads, as multiples of the file's nominal load FNOMIN.
 LOAD_FACTORS = (0.5, 0.75, 1.0, 1.25, 1.5)
@@ -153,3 +154,19 @@ def tyre_curves(
         slips,
         forces.reshape(loads.size, slips.size),
     )
+
+
+def tyre_report(path, loads=None) -> tuple[TyreCurves, str]:
+    """The curves of the ``.tir`` file ``path`` and their text for people (the ``rolldesign tyre`` command).
+
+    ``loads`` are numbers [N] or unit strings ("4 kN"); default `LOAD_FACTORS` x FNOMIN.
+    """
+    coefficients = read_tir(path)
+    loads = None if loads is None else [to_si(load, "N", "--loads") for load in loads]
+    curves = tyre_curves(coefficients, loads)
+    header = (
+        f"{path}: MF {curves.version} (FITTYP {coefficients.fittyp}), "
+        f"FNOMIN = {coefficients.nominal_load / 1e3:.4g} kN;"
+        " per tyre, zero camber, theory-sheet signs (K = dF_y/dbeta, K_c = -dF_y/dgamma at zero slip; mu_y = D_y/F_z)"
+    )
+    return curves, f"{header}\n{curves.table()}"
