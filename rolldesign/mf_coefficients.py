@@ -43,7 +43,7 @@ def parameter_names(version: str) -> tuple[str, ...]:
     raise InputError(f"Magic Formula version {version!r}: expected one of 5.2, 6.1, 6.2")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class MagicFormulaCoefficients:
     """The pure-slip lateral part of one ``.tir`` file (SI, the file's TYDEX/ISO signs).
 
@@ -102,6 +102,15 @@ class MagicFormulaCoefficients:
                 raise InputError(f"{self.source}: {name} = {value:g}: {expected}")
         if self.version != "5.2" and not c["DPI"] > -1:
             raise InputError(f"{self.source}: INFLPRES / NOMPRES - 1 = {c['DPI']:g}: expected a pressure > 0")
+
+    def _key(self) -> tuple:
+        return self.source, self.fittyp, tuple(self.coefficients.items())
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, MagicFormulaCoefficients) and self._key() == other._key()
+
+    def __hash__(self) -> int:  # hashable like every input (memoised evaluations key on the Vehicle)
+        return hash(self._key())
 
     @property
     def version(self) -> str:

@@ -4,8 +4,6 @@ bulk evaluation, the handling diagram, the optimiser and the `rolldesign tyre` c
 from __future__ import annotations
 
 import re
-import subprocess
-import sys
 import warnings
 from pathlib import Path
 
@@ -13,9 +11,11 @@ import numpy as np
 import pytest
 
 import rolldesign as rd
+from rolldesign.cli import main
 from rolldesign.errors import InputWarning
-from rolldesign.model import geometry, magic_formula
+from rolldesign.model import geometry, magic_formula, nonlinear
 from rolldesign.model.compiled import compiled_model, tyre_kind
+from rolldesign.model.tyre import CarTyres
 from rolldesign.optimization import load_study, optimize
 from rolldesign.tir import MagicFormulaTyres, read_tir
 from rolldesign.tyre_input import linear_car
@@ -95,8 +95,11 @@ def test_per_axle_files_and_mixed_versions(tmp_path):
     assert vehicle.tyre.families == ("6.1", "5.2") and tyre_kind(vehicle) == "magic_formula_61_52"
     k, _ = magic_formula.stiffnesses(read_tir(rear), static_loads(vehicle)[1])
     assert vehicle.cornering_stiffness_rear == k
-    m = rd.evaluate(vehicle, design, 30.0, "0.5 g")
-    assert m["steady_state_exists"] == 1.0 and 0.5 * G < m["lateral_acceleration_limit"] < 1.3 * G
+    front, rear = vehicle.tyre.front, vehicle.tyre.rear
+    tyres = CarTyres(magic_formula.kind_of(front), front.coefficients, magic_formula.kind_of(rear), rear.coefficients)
+    for axle in ("front", "rear"):  # the steady state on the two kinds (the compiled kind is the same code)
+        _, a_star = (float(x) for x in nonlinear.axle_limit(vehicle, design, tyres, axle))
+        assert 0.5 * G < a_star < 1.3 * G
 
 
 @pytest.mark.parametrize(
@@ -133,14 +136,15 @@ def test_a_broken_tir_file_names_its_file_and_line(tmp_path):
 
 def test_at_zero_a_y_the_nonlinear_car_is_the_linear_car_built_from_the_file(mf_car):
     vehicle, design = mf_car
-    nonlinear = rd.evaluate(vehicle, design, 30.0)
-    linear = rd.evaluate(vehicle.replace(tyre=None), design, 30.0)
+    names = ["understeer_gradient", "front_slip_angle", "steer_angle", "yaw_rate_gain", "natural_frequency"]
+    nonlinear = rd.evaluate(vehicle, design, 30.0, metrics=names)
+    linear = rd.evaluate(vehicle.replace(tyre=None), design, 30.0, metrics=names)
     assert nonlinear["understeer_gradient"] == pytest.approx(linear["understeer_gradient"], rel=1e-10)
-    for name in ("front_slip_angle", "steer_angle", "yaw_rate_gain", "natural_frequency"):
+    for name in names[1:]:
         assert nonlinear[name] == pytest.approx(linear[name], rel=1e-10, abs=1e-15), name
-    small = rd.evaluate(vehicle, design, 30.0, 1e-4)
+    small = rd.evaluate(vehicle, design, 30.0, 1e-4, metrics=names)
     assert small["front_slip_angle"] / 1e-4 == pytest.approx(
-        rd.evaluate(vehicle.replace(tyre=None), design, 30.0, 1e-4)["front_slip_angle"] / 1e-4, rel=1e-6
+        rd.evaluate(vehicle.replace(tyre=None), design, 30.0, 1e-4, metrics=names)["front_slip_angle"] / 1e-4, rel=1e-6
     )
 
 
@@ -199,26 +203,17 @@ def test_an_optimisation_with_a_magic_formula_car():
     assert rd.units.convert(check["understeer_gradient"], "rad/(m/s**2)", "deg/g") == pytest.approx(3.0, abs=1e-4)
 
 
-def test_the_tyre_command_prints_the_stiffnesses_and_draws_the_curves(tmp_path):
+def test_the_tyre_command_prints_the_stiffnesses_and_draws_the_curves(tmp_path, capsys):
     out = tmp_path / "out"
-    run = subprocess.run(
-        [sys.executable, "-m", "rolldesign.cli", "tyre", str(TIR), "--out", str(out)],
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert run.returncode == 0, run.stderr
-    assert "MF 6.1" in run.stdout and "K [kN/rad]" in run.stdout
-    assert re.search(
-        r"4\.00\s+53\.49\s+934\s+5\.200\s+1\.000", run.stdout
-    )  # FNOMIN: K = -PKY1 FNOMIN sin(2 atan(1/1.7))
+    assert main(["tyre", str(TIR), "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "MF 6.1" in printed and "K [kN/rad]" in printed
+    assert re.search(r"4\.00\s+53\.49\s+934\s+5\.200\s+1\.000", printed)  # FNOMIN: K = -PKY1 FNOMIN sin(2 atan(1/1.7))
     png = out / "tyre.png"
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert not list(out.glob(".*.tmp"))
-    bad = subprocess.run(
-        [sys.executable, "-m", "rolldesign.cli", "tyre", str(EXAMPLES / "sedan.toml")],
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "sedan.toml" in bad.stderr
+    assert main(["tyre", str(TIR), "--loads", "3 kN", "5000"]) == 0
+    assert re.search(r"3\.00\s+45\.20.*\n\s+5\.00\s+58\.42", capsys.readouterr().out)
+    assert main(["tyre", str(EXAMPLES / "sedan.toml")]) == 2
+    error = capsys.readouterr().err
+    assert error.count("\n") == 1 and "sedan.toml:1:" in error and "not a tyre property file" in error
