@@ -112,6 +112,9 @@ class MagicFormulaCoefficients:
     def __hash__(self) -> int:  # hashable like every input (memoised evaluations key on the Vehicle)
         return hash(self._key())
 
+    def __reduce__(self):  # picklable (worker processes of a multi-start): the mapping as a dict
+        return type(self), (self.source, self.fittyp, dict(self.coefficients))
+
     @property
     def version(self) -> str:
         """``"5.2"`` (MF 5.2 / PAC2002), ``"6.1"`` or ``"6.2"`` (same pure-slip lateral force)."""

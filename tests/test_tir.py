@@ -223,3 +223,12 @@ def test_the_dataclass_is_frozen_and_validated():
         MagicFormulaCoefficients("x", 7, dict(c.coefficients))
     with pytest.raises(InputError, match=r"SIDE = 0\.5"):
         MagicFormulaCoefficients("x", 61, {**c.coefficients, "SIDE": 0.5})
+
+
+def test_coefficients_pickle_and_hash():
+    import pickle
+
+    c = read_tir(EXAMPLE)
+    again = pickle.loads(pickle.dumps(c))
+    assert again == c and hash(again) == hash(c) and again.values() == c.values()
+    assert c != MagicFormulaCoefficients("other", 61, dict(c.coefficients))
