@@ -14,7 +14,7 @@ import sys
 import warnings
 from collections.abc import Sequence
 
-from .errors import InputError, RolldesignError, RolldesignWarning, one_line
+from .errors import InputError, RolldesignError, one_line, show_warnings_on_one_line
 
 # The model (CasADi, pint, matplotlib) is imported when the parser is built and the commands run,
 # inside `main`'s error handling, so a Ctrl-C while it loads exits 130 with one line like any other.
@@ -174,6 +174,17 @@ def _cmd_handling(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_tyre(args: argparse.Namespace) -> int:
+    from .analysis.tyre_data import tyre_report
+    from .plots.tyre import save_tyre_figure
+
+    curves, text = tyre_report(args.file, args.loads)
+    print(text)
+    if args.out:
+        print(f"wrote {save_tyre_figure(curves, args.out)}")
+    return 0
+
+
 #: Most a_y values a handling diagram may have (each is a steady-state solve).
 MAX_POINTS = 100_000
 
@@ -301,6 +312,12 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"number of a_y values (default {DEFAULT_POINTS})",
     )
     hd.set_defaults(run=_cmd_handling)
+
+    ty = commands.add_parser("tyre", parents=[debug], help="a .tir tyre: stiffness and friction by load, F_y curves")
+    ty.add_argument("file", help="Magic Formula tyre property file (.tir: MF 5.2 / PAC2002, MF 6.1 / 6.2; SI)")
+    ty.add_argument("--out", metavar="DIR", help="write tyre.png (F_y against slip at each load) to DIR")
+    ty.add_argument("--loads", nargs="+", type=_quantity, metavar="LOAD", help="N or '4 kN' (default: 0.5-1.5 FNOMIN)")
+    ty.set_defaults(run=_cmd_tyre)
     return parser
 
 
@@ -322,8 +339,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     name = f"rolldesign {args.command}"
     try:
         with warnings.catch_warnings():
-            _show_warnings(name, quiet=args.quiet)
-            _check_speed(args)
+            show_warnings_on_one_line(name, quiet=args.quiet)
+            if getattr(args, "speed", None) is not None:
+                from .plausibility import warn_if_implausible_speed
+
+                warn_if_implausible_speed(args.speed, "--speed")
             return args.run(args)
     except RolldesignError as exc:
         if args.debug:
@@ -350,35 +370,6 @@ def main(argv: Sequence[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 1
-
-
-def _show_warnings(name: str, quiet: bool) -> None:
-    """Inside `warnings.catch_warnings`: each `RolldesignWarning` as one line on stderr (none if ``quiet``)."""
-    warnings.simplefilter("ignore" if quiet else "default", RolldesignWarning)
-    default = warnings.showwarning
-
-    def show(message, category, filename, lineno, file=None, line=None):
-        if issubclass(category, RolldesignWarning):
-            print(f"{name}: warning: {one_line(message)}", file=sys.stderr)
-        else:
-            default(message, category, filename, lineno, file, line)
-
-    warnings.showwarning = show
-
-
-def _check_speed(args: argparse.Namespace) -> None:
-    """A `PlausibilityWarning` for a ``--speed`` outside the road-car range (a bad one is the command's error)."""
-    if getattr(args, "speed", None) is None:
-        return
-    from .plausibility import warn_if_implausible
-    from .units import to_si
-
-    try:
-        speed = to_si(args.speed, "m/s", "--speed")
-    except InputError:
-        return
-    if speed > 0:  # not > 0 is the command's error
-        warn_if_implausible("speed", speed, "m/s", "--speed")
 
 
 def run() -> None:

@@ -18,10 +18,6 @@ class InputError(RolldesignError, ValueError):
     """A value, key or file that cannot describe a car, a design or a study."""
 
 
-class InputWarning(UserWarning):
-    """An input that rolldesign corrected (e.g. a cornering stiffness that disagrees with the tyre file)."""
-
-
 class RollInstabilityError(RolldesignError, ValueError):
     """The body is statically unstable in roll: K_phi - m_S g h_s <= 0 (theory section 2)."""
 
@@ -48,6 +44,10 @@ class RolldesignWarning(UserWarning):
     The CLI prints each as one line on stderr (``--quiet`` silences them); a script can silence or
     escalate them with the `warnings` module (``warnings.simplefilter("error", RolldesignWarning)``).
     """
+
+
+class InputWarning(RolldesignWarning):
+    """An input that rolldesign corrected (e.g. a cornering stiffness that disagrees with its tyre file)."""
 
 
 class PlausibilityWarning(RolldesignWarning):
@@ -79,3 +79,21 @@ def suggest(name: object, valid: Iterable[str]) -> str:
 def one_line(text: object) -> str:
     """``text`` with every run of whitespace (newlines included) collapsed to one space."""
     return " ".join(str(text).split())
+
+
+def show_warnings_on_one_line(prefix: str, quiet: bool = False) -> None:
+    """Inside `warnings.catch_warnings`: print each `RolldesignWarning` as ``"<prefix>: warning: <text>"`` on
+    one line of stderr (none if ``quiet``); other warnings as Python shows them."""
+    import sys
+    import warnings
+
+    warnings.simplefilter("ignore" if quiet else "default", RolldesignWarning)
+    default = warnings.showwarning
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if issubclass(category, RolldesignWarning):
+            print(f"{prefix}: warning: {one_line(message)}", file=sys.stderr)
+        else:
+            default(message, category, filename, lineno, file, line)
+
+    warnings.showwarning = show

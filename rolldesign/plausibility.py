@@ -119,3 +119,17 @@ def check_fields(values: Mapping[str, object], units: Mapping[str, str], section
     """`warn_if_implausible` for every field of a `Vehicle`, `Design` or `Tyre` (``section.name`` in the text)."""
     for name, value in values.items():
         warn_if_implausible(name, value, units[name], f"{section}.{name}")
+
+
+def warn_if_implausible_speed(value: object, where: str) -> None:
+    """`warn_if_implausible` for a speed as given (a number in m/s or a unit string); a speed that is not
+    one, or not > 0, is left to the caller's error."""
+    from .errors import InputError
+    from .units import to_si
+
+    try:
+        speed = to_si(value, "m/s", where)
+    except InputError:
+        return
+    if speed > 0:
+        warn_if_implausible("speed", speed, "m/s", where)

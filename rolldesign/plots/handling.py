@@ -24,7 +24,9 @@ def handling_diagram_figure(diagram: HandlingDiagram):
     a_g = diagram.lateral_acceleration / g
     fig = Figure(figsize=(8.4, 4.8), layout="constrained")
     ax = fig.add_subplot()
-    label = "load-sensitive tyres" if diagram.kind == "load_sensitive" else "linear tyres"
+    label = {"linear": "linear tyres", "load_sensitive": "load-sensitive tyres"}.get(
+        diagram.kind, "Magic Formula tyres"
+    )
     gradient = convert(diagram.linear_understeer_gradient, "rad/(m/s**2)", "deg/g")
     linear = diagram.kind == "linear"  # then the curve is the linear model's line: one entry, not two
     curve = f"{label} (the linear model), A'l = {gradient:.3g} deg/g" if linear else label
