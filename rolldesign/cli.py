@@ -14,7 +14,7 @@ import sys
 import warnings
 from collections.abc import Sequence
 
-from .errors import InputError, RolldesignError, RolldesignWarning, one_line
+from .errors import InputError, RolldesignError, one_line, show_warnings_on_one_line
 
 # The model (CasADi, pint, matplotlib) is imported when the parser is built and the commands run,
 # inside `main`'s error handling, so a Ctrl-C while it loads exits 130 with one line like any other.
@@ -51,21 +51,30 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
     study = load_study(path)
     folder = output_folder(args.out) if args.out else None
     result = optimize(
-        study, starts=args.starts, seed=args.seed, verbose=args.verbose, workers=args.workers, method=args.method
+        study,
+        starts=args.starts,
+        seed=args.seed,
+        verbose=args.verbose,
+        workers=args.workers,
+        method=args.method,
+        progress=False if args.quiet else None,  # a bar of the starts on a terminal
     )
     data = result.to_dict(timing=False)  # byte-identical output for the same study
+    written = []
     if folder is not None:
+        from .plots.comparison import save_comparison_figures
         from .plots.optimum import design_change_figure
 
         write_json(folder / "result.json", data)
         save_figure(design_change_figure(study, result), folder / "design_change.png", dpi=120)
+        written = [folder / "result.json", folder / "design_change.png", *save_comparison_figures(result, folder)]
     if args.json:
         print(json.dumps(data, indent=2, allow_nan=False))
     else:
         print(f"study: {path}")
         print(result.report())
-        if folder is not None:
-            print(f"\nwrote {folder / 'result.json'} and {folder / 'design_change.png'}")
+        if written:
+            print(f"\nwrote {', '.join(str(path) for path in written)}")
     return 0 if result.success else 1
 
 
@@ -83,11 +92,13 @@ def _cmd_sensitivity(args: argparse.Namespace) -> int:
     result = sensitivity(vehicle, design, args.speed, metrics=metrics, lateral_acceleration=args.lateral_acceleration)
     if folder is not None:
         write_json(folder / "sensitivity.json", result.to_dict())
-        save_figure(result.figure(metrics, top=args.top), folder / "sensitivity.png", dpi=120)
+        save_figure(
+            result.figure(metrics, top=args.top, parameters=args.parameters), folder / "sensitivity.png", dpi=120
+        )
     if args.json:
         print(json.dumps(result.to_dict(), indent=2))
     else:
-        print("\n\n".join(result.table(m, args.top) for m in metrics))
+        print("\n\n".join(result.table(m, args.top, args.parameters) for m in metrics))
         if folder is not None:
             print(f"\nwrote {folder / 'sensitivity.json'} and {folder / 'sensitivity.png'}")
     return 0
@@ -163,6 +174,17 @@ def _cmd_handling(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_tyre(args: argparse.Namespace) -> int:
+    from .analysis.tyre_data import tyre_report
+    from .plots.tyre import save_tyre_figure
+
+    curves, text = tyre_report(args.file, args.loads)
+    print(text)
+    if args.out:
+        print(f"wrote {save_tyre_figure(curves, args.out)}")
+    return 0
+
+
 #: Most a_y values a handling diagram may have (each is a steady-state solve).
 MAX_POINTS = 100_000
 
@@ -205,7 +227,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"rolldesign {__version__}")
     parser.add_argument("--debug", action="store_true", help="show the traceback of any error (for bug reports)")
     parser.add_argument(
-        "--quiet", action="store_true", help="no warnings (implausible values, ignored study entries) on stderr"
+        "--quiet",
+        action="store_true",
+        help="no warnings (implausible values, ignored study entries) and no progress bar on stderr",
     )
     # `--debug` and `--quiet` are also accepted after the command; SUPPRESS keeps the global value when not given there
     debug = argparse.ArgumentParser(add_help=False)
@@ -255,6 +279,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     se.add_argument("--metrics", help=f"comma-separated metrics (default: {','.join(DEFAULT_SENSITIVITY_METRICS)})")
     se.add_argument("--top", type=_whole_number(1), default=12, help="rows per metric (default 12)")
+    se.add_argument(
+        "--parameters",
+        choices=("design", "vehicle", "all"),
+        default="design",
+        help="which parameters to rank: the roll design (default), the fixed vehicle, or all",
+    )
     se.add_argument("--json", action="store_true", help="all derivatives and elasticities as JSON (SI)")
     se.add_argument("--out", metavar="DIR", help="write sensitivity.json and sensitivity.png to DIR")
     se.set_defaults(run=_cmd_sensitivity)
@@ -282,6 +312,12 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"number of a_y values (default {DEFAULT_POINTS})",
     )
     hd.set_defaults(run=_cmd_handling)
+
+    ty = commands.add_parser("tyre", parents=[debug], help="a .tir tyre: stiffness and friction by load, F_y curves")
+    ty.add_argument("file", help="Magic Formula tyre property file (.tir: MF 5.2 / PAC2002, MF 6.1 / 6.2; SI)")
+    ty.add_argument("--out", metavar="DIR", help="write tyre.png (F_y against slip at each load) to DIR")
+    ty.add_argument("--loads", nargs="+", type=_quantity, metavar="LOAD", help="N or '4 kN' (default: 0.5-1.5 FNOMIN)")
+    ty.set_defaults(run=_cmd_tyre)
     return parser
 
 
@@ -303,8 +339,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     name = f"rolldesign {args.command}"
     try:
         with warnings.catch_warnings():
-            _show_warnings(name, quiet=args.quiet)
-            _check_speed(args)
+            show_warnings_on_one_line(name, quiet=args.quiet)
+            if getattr(args, "speed", None) is not None:
+                from .plausibility import warn_if_implausible_speed
+
+                warn_if_implausible_speed(args.speed, "--speed")
             return args.run(args)
     except RolldesignError as exc:
         if args.debug:
@@ -331,35 +370,6 @@ def main(argv: Sequence[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 1
-
-
-def _show_warnings(name: str, quiet: bool) -> None:
-    """Inside `warnings.catch_warnings`: each `RolldesignWarning` as one line on stderr (none if ``quiet``)."""
-    warnings.simplefilter("ignore" if quiet else "default", RolldesignWarning)
-    default = warnings.showwarning
-
-    def show(message, category, filename, lineno, file=None, line=None):
-        if issubclass(category, RolldesignWarning):
-            print(f"{name}: warning: {one_line(message)}", file=sys.stderr)
-        else:
-            default(message, category, filename, lineno, file, line)
-
-    warnings.showwarning = show
-
-
-def _check_speed(args: argparse.Namespace) -> None:
-    """A `PlausibilityWarning` for a ``--speed`` outside the road-car range (a bad one is the command's error)."""
-    if getattr(args, "speed", None) is None:
-        return
-    from .plausibility import warn_if_implausible
-    from .units import to_si
-
-    try:
-        speed = to_si(args.speed, "m/s", "--speed")
-    except InputError:
-        return
-    if speed > 0:  # not > 0 is the command's error
-        warn_if_implausible("speed", speed, "m/s", "--speed")
 
 
 def run() -> None:

@@ -6,7 +6,7 @@ import math
 import warnings
 
 import pytest
-from conftest import SEDAN, SEDAN_TYRES
+from conftest import DEFAULT_STUDY, SEDAN, SEDAN_TYRES, STUDIES
 
 import rolldesign as rd
 from rolldesign import Constraint, Study, Target, Variable
@@ -157,3 +157,153 @@ def test_evaluate_table_labels_local_and_linear_values_with_tyres(capsys):
     assert rows["damping_ratio"].split()[2] == "linear"  # no display unit: the label is the third column
     assert label("lateral_acceleration_limit") == "limit"
     assert rows["steady_state_exists"].split()[1] == "1" and rows["wheel_lift_front"].split()[1] == "0"
+
+
+# --- progress bars -----------------------------------------------------------------------------------------
+
+
+def test_progress_bars_are_tqdm_and_quiet_when_stderr_is_not_a_terminal(sedan, capsys):
+    from rolldesign.optimization import load_study
+
+    study = load_study(DEFAULT_STUDY)
+    quiet = rd.optimize(study, starts=3, seed=1)  # stderr captured: not a terminal, no bar
+    assert capsys.readouterr().err == ""
+    shown = rd.optimize(study, starts=3, seed=1, progress=True)
+    err = capsys.readouterr().err
+    assert "starts" in err and "/3 " in err  # tqdm bar of 3 starts (leave=False clears it at the end)
+    assert shown.design == quiet.design  # the bar changes nothing
+    seen = []
+    rd.sweep(*sedan, 30.0, {"roll_steer_rear": [0.0, 0.1]}, progress=lambda done, total: seen.append((done, total)))
+    rd.sweep(*sedan, 30.0, {"roll_steer_rear": [0.0, 0.1]}, progress=True)
+    assert seen == [(2, 2)] and "sweep" in capsys.readouterr().err
+
+
+# --- reads beyond the tyres' limit -------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("kind", ["target", "constraint"])
+def test_a_read_beyond_the_limit_is_said_so_not_invalid_number(kind):
+    from rolldesign.files import read_toml
+    from rolldesign.optimization.study_file import study_from_dict
+
+    data = read_toml(STUDIES / "roll_balance_tyres.toml")
+    if kind == "target":
+        data["target"][0]["lateral_acceleration"] = "1.2 g"
+    else:
+        data["constraint"][0]["lateral_acceleration"] = "1.2 g"
+    study = study_from_dict(data, str(STUDIES / "roll_balance_tyres.toml"), STUDIES)
+    result = rd.optimize(study)
+    assert not result.success
+    limit = rd.evaluate(study.vehicle, study.design, 30.0)["lateral_acceleration_limit"] / 9.80665
+    assert result.message.startswith(f"{kind} ") and "1.2 g is beyond the steady-state limit of " in result.message
+    assert f"{limit:.4g} g" in result.message  # the baseline's limit (the design shown may differ)
+    assert "Invalid_Number" not in result.message and "least-violation" not in result.message
+    assert "undefined   deg/g per" not in result.report()  # no derivative of an undefined value
+
+
+# --- a variable no requirement depends on ------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(("method", "starts"), [("ipopt", 1), ("ipopt", 4), ("sqp", 4)])
+def test_a_variable_without_effect_stays_at_its_baseline_and_the_report_says_why(sedan, method, starts):
+    vehicle, design = sedan  # linear tyres: the split does not act on understeer or damping (theory section 9)
+    variables = (
+        Variable("roll_stiffness_split", 0.4, 0.8),
+        Variable("roll_steer_rear", -0.1, 0.1),
+        Variable("roll_stiffness_total", "60 kNm/rad", "160 kNm/rad"),
+    )
+    targets = (Target("understeer_gradient", "3 deg/g"), Target("damping_ratio", 0.75, speed="100 km/h"))
+    study = Study(vehicle, design, variables, targets, objective=rd.Objective(change_weight=0.0))
+    result = rd.optimize(study, method=method, starts=starts, seed=2)
+    assert result.design.roll_stiffness_split == pytest.approx(design.roll_stiffness_split, rel=1e-12)
+    (note,) = [n for n in result.notes if "no effect" in n]
+    assert note.startswith("roll_stiffness_split has no effect") and "theory section 9" in note
+    assert "left at its baseline 65 %" in note
+    # the other variables act: they are not fixed, and the same study with tyres moves the split
+    assert not any(n.startswith(("roll_steer_rear", "roll_stiffness_total")) for n in result.notes)
+    tyred = study.replace(
+        vehicle=rd.load(SEDAN_TYRES)[0],
+        targets=(Target("understeer_gradient", "3 deg/g", lateral_acceleration="0.6 g"),),
+    )
+    assert not any("no effect" in n for n in rd.optimize(tyred).notes)
+
+
+# --- figures -----------------------------------------------------------------------------------------------
+
+
+def test_sensitivity_ranks_design_parameters_by_default_with_engineering_units(sedan):
+    s = rd.sensitivity(*sedan, "100 km/h", metrics=["understeer_gradient", "damping_ratio"])
+    design = s.ranked("understeer_gradient")
+    assert design and all(name.startswith("design.") for name, _, _ in design)
+    vehicle = s.ranked("understeer_gradient", parameters="vehicle")
+    assert vehicle and all(name.startswith("vehicle.") for name, _, _ in vehicle)
+    assert len(s.ranked("understeer_gradient", parameters="all")) == len(design) + len(vehicle)
+    assert "vehicle.gravity" not in [name for name, _, _ in design]
+    with pytest.raises(rd.InputError, match="parameters = 'cars'"):
+        s.ranked("understeer_gradient", parameters="cars")
+    # the derivative in display units: deg/g per deg/deg = d(rad per m/s^2)/d(rad/rad) * g * 180/pi
+    j = s.parameters.index("design.roll_steer_rear")
+    expected = s.derivatives[0, j] * 9.80665 * 180 / math.pi
+    text = s.display_derivative("understeer_gradient", "design.roll_steer_rear")
+    assert text.endswith(" deg/g per deg/deg") and float(text.split()[0]) == pytest.approx(expected, rel=1e-3)
+    assert "design.roll_steer_rear" in s.table("understeer_gradient")
+
+
+def _legend_labels(fig) -> list[str]:
+    return [
+        t.get_text()
+        for legend in [*fig.legends, *(ax.get_legend() for ax in fig.axes)]
+        if legend
+        for t in legend.get_texts()
+    ]
+
+
+def test_sensitivity_figure_is_readable(sedan, tmp_path):
+    s = rd.sensitivity(
+        *sedan, "100 km/h", metrics=["understeer_gradient", "damping_ratio", "natural_frequency", "roll_gradient"]
+    )
+    fig = s.figure()
+    width, height = fig.get_size_inches() * 120
+    assert width <= 1800 and height <= 1400  # 2 x 2 panels, not one wide strip
+    labels = [t.get_text() for t in fig.axes[0].get_yticklabels()]
+    assert labels and all(label.startswith("design.") for label in labels)
+    texts = [t.get_text() for t in fig.axes[0].texts]
+    assert any("deg/g per" in text for text in texts)  # the engineering-unit derivative at each bar
+    assert len(fig.axes[0].get_xticks()) <= 7
+
+
+def test_linear_handling_diagram_has_one_legend_entry_per_line(sedan):
+    fig = rd.handling_diagram(*sedan, "100 km/h").figure()
+    labels = _legend_labels(fig)
+    assert len(labels) == 1 and labels[0].startswith("linear tyres (the linear model), A'l =")
+
+
+def test_design_change_names_an_infeasible_design_honestly_and_draws_two_sided_constraints(sedan):
+    from rolldesign.plots.optimum import design_change_figure
+
+    vehicle, design = sedan
+    study = Study(
+        vehicle,
+        design,
+        (Variable("roll_stiffness_total", "60 kNm/rad", "160 kNm/rad"), Variable("roll_steer_rear", -0.1, 0.1)),
+        constraints=(
+            Constraint("roll_gradient", min="2 deg/g", max="2.5 deg/g"),
+            Constraint("understeer_gradient", min="6 deg/g"),  # not reachable with these bounds
+        ),
+    )
+    result = rd.optimize(study)
+    assert not result.success
+    fig = design_change_figure(study, result)
+    assert "optimum" not in " ".join(_legend_labels(fig)) and "NOT optimal" in " ".join(_legend_labels(fig))
+    rows = [t.get_text() for t in fig.axes[1].get_yticklabels()]
+    assert any(row.startswith("2 <= roll_gradient <= 2.5 deg/g") for row in rows)
+    variables = [t.get_text() for t in fig.axes[0].get_yticklabels()]
+    assert variables[0].startswith("roll_stiffness_total [60, 160] kN*m/rad\n100 -> ")  # physical values
+    assert all(" -> " in row for row in rows)
+
+
+def test_optimize_out_writes_before_and_after_overlays(tmp_path, capsys):
+    assert main(["optimize", "--out", str(tmp_path)]) == 0
+    for name in ("design_change.png", "handling_comparison.png", "step_comparison.png", "yaw_gain_comparison.png"):
+        assert (tmp_path / name).stat().st_size > 10_000, name
+    assert "yaw_gain_comparison.png" in capsys.readouterr().out

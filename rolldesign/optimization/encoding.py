@@ -16,6 +16,8 @@ import numpy as np
 from ..model.compiled import tyre_kind, tyre_values
 from ..model.symbols import design_values, vehicle_values
 from ..params import Design, Vehicle
+from ..suspension import is_hardware_variable
+from .influence import no_effect_variables
 from .problem import Problem, Structure
 from .reevaluation import DEFAULT_SPEED, baseline_read
 from .study import OperatingPoint, Study, baseline_value
@@ -33,6 +35,7 @@ def structure_of(study: Study) -> Structure:
         constraints=tuple(c.metric for c in study.constraints),
         objective_metric=study.objective.metric,
         objective_sense=study.objective.sense,
+        suspension=study.suspension if any(is_hardware_variable(v.name) for v in study.variables) else None,
     )
 
 
@@ -62,6 +65,16 @@ class Numbers:
     baseline_reads: list[float]
     target_scales: list[float]
     constraint_scales: list[float]
+    #: Variables no requirement depends on (`influence`): held at their start (the baseline).
+    fixed: tuple[int, ...] = ()
+
+    def bounds(self, z0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(start, lower, upper) of the scaled variables for a solve from ``z0``: [0, 1], the fixed ones
+        pinned to their start."""
+        z0, lower, upper = np.array(z0, dtype=float), np.zeros(len(z0)), np.ones(len(z0))
+        for i in self.fixed:
+            z0[i] = lower[i] = upper[i] = self.start[i]
+        return z0, lower, upper
 
 
 def numbers_of(study: Study, problem: Problem) -> Numbers:
@@ -71,7 +84,7 @@ def numbers_of(study: Study, problem: Problem) -> Numbers:
     nt = len(study.targets)
     lower = [v.lower for v in study.variables]
     upper = [v.upper for v in study.variables]
-    base = [baseline_value(v.name, vehicle, design) for v in study.variables]
+    base = [baseline_value(v.name, vehicle, design, study.suspension) for v in study.variables]
     start = np.clip([(b - lo) / (up - lo) for b, lo, up in zip(base, lower, upper)], 0.0, 1.0)
     c_scales = [scale_of(c.max, c.min, baseline_reads[nt + i]) for i, c in enumerate(study.constraints)]
     t_scales = [scale_of(t.value, baseline_reads[i]) for i, t in enumerate(study.targets)]
@@ -97,7 +110,9 @@ def numbers_of(study: Study, problem: Problem) -> Numbers:
     guard_lower, guard_upper = problem.guard_bounds()
     lbg = [(-math.inf if c.min is None else c.min / s) for c, s in zip(study.constraints, c_scales)] + guard_lower
     ubg = [(math.inf if c.max is None else c.max / s) for c, s in zip(study.constraints, c_scales)] + guard_upper
-    return Numbers(p, lbg, ubg, start, baseline_reads, t_scales, c_scales)
+    # with a change penalty a variable nothing else depends on stays at its baseline by itself
+    fixed = no_effect_variables(problem, p, start) if study.objective.change_weight == 0 else ()
+    return Numbers(p, lbg, ubg, start, baseline_reads, t_scales, c_scales, fixed)
 
 
 def decode(study: Study, problem: Problem, z: np.ndarray, numbers: Numbers) -> tuple[Vehicle, Design]:
