@@ -47,6 +47,27 @@ def _progress_bar(done: int, total: int) -> None:
     sys.stderr.flush()
 
 
+def grid_axes(grid: Mapping[str, Sequence[float] | np.ndarray]) -> dict[str, np.ndarray]:
+    """A sweep's grid checked: parameter name (a `Vehicle` or `Design` field) -> 1-D values in SI.
+
+    Raises
+    ------
+    InputError
+        For a name that is not a field, or a value that is not a number or unit string of its quantity.
+    """
+    vehicle_fields, design_fields = Vehicle.field_names(), Design.field_names()
+    axes: dict[str, np.ndarray] = {}
+    for name, values in grid.items():
+        if name not in vehicle_fields and name not in design_fields:
+            raise InputError(
+                f"grid: {name!r} is not a Vehicle or Design field{suggest(name, (*vehicle_fields, *design_fields))}"
+            )
+        axes[name] = np.atleast_1d(
+            np.asarray([to_si(x, car_field_info(name)["unit"], f"grid.{name}") for x in np.ravel(values)])
+        )
+    return axes
+
+
 def sweep(
     vehicle: Vehicle,
     design: Design,
@@ -74,15 +95,7 @@ def sweep(
     """
     speed, a_y = operating_point(speed, lateral_acceleration)
     vehicle_fields, design_fields = Vehicle.field_names(), Design.field_names()
-    axes: dict[str, np.ndarray] = {}
-    for name, values in grid.items():
-        if name not in vehicle_fields and name not in design_fields:
-            raise InputError(
-                f"grid: {name!r} is not a Vehicle or Design field{suggest(name, (*vehicle_fields, *design_fields))}"
-            )
-        axes[name] = np.atleast_1d(
-            np.asarray([to_si(x, car_field_info(name)["unit"], f"grid.{name}") for x in np.ravel(values)])
-        )
+    axes = grid_axes(grid)
     shape = tuple(len(v) for v in axes.values())
     total = math.prod(shape)
     # an open mesh: axis k varies along dimension k and broadcasts along the others

@@ -21,11 +21,12 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from ..compiled import BulkFunction  # issue 17: the compiled bulk path
 from ..errors import ConvergenceError, InputError, LimitExceededError, RollInstabilityError, suggest
 from ..interrupts import deferred_interrupt
 from ..params import Design, Vehicle, batch_shape, checked
 from ..units import convert
-from ..vectorize import NumpyFunction
+from ..vectorize import Workspace
 from . import modes, nonlinear
 from .registry import (
     CONDITIONAL,
@@ -276,19 +277,20 @@ def _evaluation(kind: str, names: tuple[str, ...]) -> ca.Function:
 
 
 @cache
-def _replay(kind: str, names: tuple[str, ...]) -> NumpyFunction:
-    return NumpyFunction(_evaluation(kind, names))
+def _bulk(kind: str, names: tuple[str, ...]) -> BulkFunction:
+    """Bulk evaluation of `_evaluation`: compiled C or the numpy replay (`rolldesign.compiled`, issue 17)."""
+    return BulkFunction(_evaluation(kind, names))
 
 
 def _raw(
-    kind: str, rows: tuple, speed, a_y, names: tuple[str, ...], batch: bool, progress=None
+    kind: str, rows: tuple, speed, a_y, names: tuple[str, ...], batch: bool, progress=None, out=None
 ) -> tuple[dict[str, Any], np.ndarray]:
     """Metric values and steady-state residuals: floats for one car (the casadi Function), arrays for
-    many (its numpy replay). ``rows`` are the vehicle, design and tyre values (`vehicle_values`,
-    `design_values`, `tyre_values`)."""
+    many (compiled or replayed, `rolldesign.compiled`; ``out``: a `Workspace`). ``rows`` are the
+    vehicle, design and tyre values (`vehicle_values`, `design_values`, `tyre_values`)."""
     v, d, tyre = rows
     if batch:
-        out, residuals = _replay(kind, names).rows(v, d, [speed], [a_y], tyre, progress=progress)
+        out, residuals = _bulk(kind, names).rows(v, d, [speed], [a_y], tyre, progress=progress, out=out)
     else:
         out, residuals = (np.asarray(x) for x in _evaluation(kind, names)(v, d, speed, a_y, tyre))
         out = out.ravel()
@@ -302,6 +304,7 @@ def evaluate(
     lateral_acceleration: object = 0.0,
     metrics: Sequence[str] | None = None,
     progress: Callable[[int, int], None] | None = None,
+    out: Workspace | None = None,
 ) -> dict[str, Any]:
     """Metrics of a car at a speed (and steady lateral acceleration), SI; for one car or millions.
 
@@ -311,8 +314,9 @@ def evaluate(
         The car and its roll design. Any numeric field may be a numpy array (``design.replace(
         roll_stiffness_front=np.linspace(2e4, 8e4, 100))``): the fields, ``speed`` and
         ``lateral_acceleration`` broadcast against each other like numpy arrays and every value
-        returned is an array of the broadcast shape (bulk evaluation: the same SX graph replayed
-        with numpy, `rolldesign.vectorize`, about 10^7 designs/s for the steady-state metrics).
+        returned is an array of the broadcast shape (bulk evaluation: the same SX graph compiled to C
+        in a SIMD loop, or replayed with numpy where no compiler is there or the job is too small for a
+        build to pay back: `rolldesign.compiled`).
     speed
         Forward speed V [m/s] (> 0), a unit string ("100 km/h") or an array [m/s].
     lateral_acceleration
@@ -323,6 +327,10 @@ def evaluate(
         keeps bulk evaluation fast: the transient metrics are most of the graph.
     progress
         Bulk evaluation only: called with (designs done, total) as the work proceeds.
+    out
+        Bulk evaluation only: a `rolldesign.vectorize.Workspace` whose arrays receive the metrics, reused
+        from call to call (a sweep that streams allocates no new output memory); the arrays returned
+        are then overwritten by the next call with the same workspace.
 
     Returns
     -------
@@ -366,7 +374,7 @@ def evaluate(
     values = (speed, a_y, *(x for row in rows for x in row))
     shape = batch_shape(*values)
     batch = any(isinstance(x, np.ndarray) for x in values)  # (a 1-element array is a batch of one)
-    raw, residuals = _raw(kind, rows, speed, a_y, _needed(kind, wanted), batch, progress)
+    raw, residuals = _raw(kind, rows, speed, a_y, _needed(kind, wanted), batch, progress, out)
     flags = _flag(raw, kind, wanted, speed, residuals, a_y, batch)
     if batch:
         result = {name: np.broadcast_to(raw[name], shape) for name in wanted}
@@ -462,9 +470,14 @@ def _blank(raw: dict[str, Any], names, keep) -> None:
     """Set the metrics ``names`` in ``raw`` to NaN where ``keep`` is False (floats or arrays)."""
     if np.all(keep):
         return
+    drop = ~np.asarray(keep)
     for name in names:
         if name in raw:
-            raw[name] = np.where(keep, raw[name], math.nan)
+            value = raw[name]
+            if isinstance(value, np.ndarray) and value.shape == drop.shape and value.flags.writeable:
+                value[drop] = math.nan  # in place: a bulk result's own rows (issue 17: e.g. a Workspace's)
+            else:
+                raw[name] = np.where(keep, value, math.nan)
 
 
 def _transient_flags(raw: dict[str, Any]) -> dict[str, Any]:
