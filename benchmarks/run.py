@@ -1,8 +1,11 @@
-"""The benchmark suite, one command: re-solve speed against SLSQP-FD, bulk evaluation against
-hand-written numpy, multi-start on two processes. Prints each section, then a JSON summary.
+"""The benchmark suite, one command: the default study's optimize() against a hand-written SLSQP peer,
+re-solve speed, bulk evaluation (compiled, replayed, hand-written numpy, the memory floor, the transient
+metrics against LAPACK), first-use compile times, multi-start on two processes. Prints each section,
+then a JSON summary (and with --markdown the README's table: every row of issue 17's table).
 
-Run: python benchmarks/run.py [--quick] [--json FILE]
+Run: python benchmarks/run.py [--quick] [--json FILE] [--markdown]
 Every ratio compares two runs in this process, on this machine; the figures are not test assertions.
+On a machine shared with other work the absolute figures move a lot; the ratios much less.
 """
 
 from __future__ import annotations
@@ -18,6 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import bulk  # noqa: E402
 import multistart  # noqa: E402
+import peer  # noqa: E402
 import resolve  # noqa: E402
 
 
@@ -31,6 +35,7 @@ def machine() -> dict:
         "numpy": numpy.__version__,
         "cores": os.cpu_count(),
         "processor": _cpu_model(),
+        "load_average_1_min": os.getloadavg()[0],
     }
 
 
@@ -45,58 +50,81 @@ def _cpu_model() -> str:
 
 
 def markdown(summary: dict) -> str:
-    """The README's speed table from a summary."""
-    r, b, m = summary["resolve"], summary["bulk"], summary["multistart"]
+    """The README's speed table from a summary: issue 17's rows, ours against a peer or the limit."""
+    p, r, b, m = summary["peer"], summary["resolve"], summary["bulk"], summary["multistart"]
     d, t = m["default"], m["transient"]
+    mps = lambda x: f"{x / 1e6:.1f} M/s"  # noqa: E731
     rows = [
-        ("default study (8 variables): build", f"{r['build_seconds'] * 1e3:.0f} ms", "once per study structure"),
-        ("re-solve, median IPOPT time", f"{r['median_resolve_ms']:.2f} ms", "goal ≤ 5 ms"),
         (
-            "re-solve vs scipy SLSQP, finite differences",
-            f"{r['speedup_over_slsqp_fd']:.1f}× faster",
-            f"goal ≥ 10×; SLSQP {r['slsqp_fd_median_ms']:.0f} ms",
+            "default study, full `optimize()`",
+            f"{p['optimize_median_ms']:.2f} ms ({', '.join(p['solvers_used'])}; solver call "
+            f"{p['solver_call_median_ms']:.2f} ms)",
+            f"the same NLP in plain Python formulas + scipy SLSQP, finite differences: "
+            f"{p['slsqp_peer_median_ms']:.1f} ms, so {p['speedup_over_peer']:.1f}× (goal ≤ 0.6 ms, ≥ 10×)",
         ),
         (
-            're-solve with `method="sqp"` (opt-in), median',
-            f"{r['sqp_median_resolve_ms']:.2f} ms",
-            f"{r['sqp_speedup_over_ipopt']:.1f}× faster than IPOPT, same optimum",
+            "where the time goes in `optimize()`",
+            f"{p['around_the_solver_median_ms']:.2f} ms ({p['around_the_solver_share']:.0%}) is Python around "
+            f"the solver; one `evaluate()` {p['evaluate_all_metrics_ms']:.3f} ms on every metric",
+            f"{p['evaluate_read_metrics_ms']:.3f} ms on the metrics the study reads",
         ),
         (
-            f"bulk: {b['metrics']} steady-state metrics, 10⁶ designs",
-            f"{b['designs_per_second'] / 1e6:.1f} M designs/s",
-            f"goal ≥ 5 M/s; {b['threads']} threads",
+            're-solve, IPOPT / `method="sqp"` solver call',
+            f"{r['median_resolve_ms']:.2f} ms / {r['sqp_median_resolve_ms']:.2f} ms",
+            f"SLSQP on the CasADi functions {r['slsqp_fd_median_ms']:.0f} ms; build {r['build_seconds'] * 1e3:.0f} ms",
         ),
         (
-            "bulk vs hand-written vectorised numpy",
-            f"{b['ratio_to_hand_written_numpy']:.2f}× its time",
-            f"goal ≤ 2×; numpy {b['hand_written_numpy_designs_per_second'] / 1e6:.1f} M/s",
+            f"bulk steady-state metrics ({b['metrics']}), {b['designs']:.0e} designs, `evaluate()`",
+            f"{mps(b['compiled_designs_per_second'])} compiled ({mps(b['compiled_workspace_designs_per_second'])}"
+            f" into a reused `out=`), {b['threads']} threads",
+            f"numpy replay {mps(b['replay_designs_per_second'])} ({b['compiled_speedup_over_replay']:.1f}× slower); "
+            f"hand-written numpy {mps(b['hand_written_numpy_designs_per_second'])}; goal ≥ 30 M/s",
         ),
         (
-            "bulk in one thread",
-            f"{b['one_thread_designs_per_second'] / 1e6:.1f} M designs/s",
-            f"{b['one_thread_ratio_to_hand_written_numpy']:.2f}× the numpy time",
+            "the bulk Function alone (no flags)",
+            f"{mps(b['raw_compiled_new_designs_per_second'])} new arrays, "
+            f"{mps(b['raw_compiled_reused_designs_per_second'])} reused",
+            f"memory floor {mps(b['memory_floor_new_designs_per_second'])} / "
+            f"{mps(b['memory_floor_reused_designs_per_second'])}; replay {mps(b['raw_replay_designs_per_second'])}",
         ),
-        ("bulk vs casadi `Function.map`, numpy in/out", f"{b['speedup_over_function_map']:.0f}× faster", ""),
+        (
+            f"medium arrays, {b['medium_designs']:,} designs (replay)",
+            f"{mps(b['medium_two_threads_designs_per_second'])} in 2 threads",
+            f"{mps(b['medium_one_thread_designs_per_second'])} in one ({b['medium_thread_speedup']:.2f}×)",
+        ),
+    ]
+    if "transient_designs" in b:
+        rows.append(
+            (
+                f"bulk with the transient metrics, {b['transient_designs']:,} designs",
+                f"{b['transient_compiled_designs_per_second'] / 1e3:.0f} k designs/s compiled",
+                f"numpy replay {b['transient_replay_designs_per_second'] / 1e3:.0f} k/s "
+                f"({b['transient_speedup_over_replay']:.1f}× slower); LAPACK `eigvals` of the state matrices "
+                f"alone {b['transient_eigvals_designs_per_second'] / 1e3:.0f} k/s; goal ≥ 500 k/s",
+            )
+        )
+        build = f"{b['steady_build_seconds']:.1f} s steady-state, {b['transient_build_seconds']:.0f} s with transient"
+    else:
+        build = f"{b['steady_build_seconds']:.1f} s steady-state"
+    rows += [
+        ("first-use compile (once per machine, cached)", build, "below the pay-back size the replay runs instead"),
         (
             f"multi-start, {m['starts']} starts, 2 processes (warm pool)",
-            f"{d['warm_pool_speedup']:.2f}×",
-            f"goal ≥ 1.7×; serial {d['serial_seconds']:.2f} s",
+            f"{d['warm_pool_speedup']:.2f}× (transient study {t['warm_pool_speedup']:.2f}×)",
+            f"goal ≥ 1.8×; serial {d['serial_seconds']:.2f} s; new pool per call {d['new_pool_speedup']:.2f}×",
         ),
         (
-            f"multi-start, {m['starts']} starts, transient study (warm pool)",
-            f"{t['warm_pool_speedup']:.2f}×",
-            f"serial {t['serial_seconds']:.2f} s",
-        ),
-        (
-            f"multi-start, {m['starts']} starts, new pool per call",
-            f"{d['new_pool_speedup']:.2f}×",
-            "process start-up dominates",
+            "bulk vs casadi `Function.map`, numpy in/out",
+            f"{b['speedup_over_function_map']:.0f}× faster",
+            f"`map` {mps(b['function_map_designs_per_second'])}",
         ),
     ]
     machine = summary["machine"]
     head = (
         f"Measured on {machine['cores']} cores ({machine['processor']}), Python {machine['python']}, "
-        f"CasADi {machine['casadi']}, numpy {machine['numpy']}:\n\n| measure | figure | note |\n|---|---|---|\n"
+        f"CasADi {machine['casadi']}, numpy {machine['numpy']}, 1-minute load average "
+        f"{machine['load_average_1_min']:.1f} at the start:\n\n"
+        "| work | rolldesign | a peer or the limit |\n|---|---|---|\n"
     )
     return head + "\n".join(f"| {a} | {b_} | {c} |" for a, b_, c in rows)
 
@@ -108,18 +136,25 @@ def main() -> None:
     parser.add_argument("--markdown", action="store_true", help="also print the README's table")
     args = parser.parse_args()
     summary = {"machine": machine()}
+    summary["peer"] = r = peer.run(10 if args.quick else 60)
+    print(peer.report(r), flush=True)
     summary["resolve"] = r = resolve.run(20 if args.quick else 100)
     print(resolve.report(r), flush=True)
-    summary["bulk"] = r = bulk.run(100_000 if args.quick else 1_000_000, 3 if args.quick else 5)
+    summary["bulk"] = r = bulk.run(
+        100_000 if args.quick else 1_000_000, 3 if args.quick else 5, 0 if args.quick else 100_000
+    )
     print(bulk.report(r), flush=True)
     summary["multistart"] = r = multistart.run(16 if args.quick else 64, 2, 1 if args.quick else 3)
     print(multistart.report(r), flush=True)
+    b = summary["bulk"]
     summary["goals"] = {
+        "optimize_median_at_most_0.6_ms": summary["peer"]["optimize_median_ms"] <= 0.6,
+        "optimize_at_least_10x_slsqp_peer": summary["peer"]["speedup_over_peer"] >= 10,
         "resolve_median_at_most_5_ms": summary["resolve"]["median_resolve_ms"] <= 5,
-        "resolve_at_least_10x_slsqp_fd": summary["resolve"]["speedup_over_slsqp_fd"] >= 10,
-        "bulk_at_least_5e6_designs_per_s": summary["bulk"]["designs_per_second"] >= 5e6,
-        "bulk_within_2x_hand_written_numpy": summary["bulk"]["ratio_to_hand_written_numpy"] <= 2,
-        "multistart_at_least_1.7x_on_2_processes": summary["multistart"]["default"]["warm_pool_speedup"] >= 1.7,
+        "bulk_at_least_30e6_designs_per_s": b["designs_per_second"] >= 30e6,
+        "bulk_transient_at_least_5e5_designs_per_s": b.get("transient_compiled_designs_per_second", 0) >= 5e5,
+        "bulk_within_2x_hand_written_numpy": b["ratio_to_hand_written_numpy"] <= 2,
+        "multistart_at_least_1.8x_on_2_processes": summary["multistart"]["default"]["warm_pool_speedup"] >= 1.8,
     }
     text = json.dumps(summary, indent=2)
     print(text)

@@ -48,10 +48,11 @@ def test_multistart_and_many_studies_on_a_dask_cluster_give_the_serial_answers(e
 
 def test_a_bulk_sweep_split_over_the_cluster_equals_the_sweep_here(executor, sedan):
     vehicle, design = sedan
+    design = design.replace(roll_stiffness_rear=2e3)  # soft: with a soft front, statically unstable in roll
     grid = {
-        "roll_stiffness_front": np.linspace(1e4, 9e4, 13),
+        "roll_stiffness_front": np.linspace(0.0, 9e4, 13),
         "roll_centre_height_rear": np.linspace(-0.05, 0.6, 11),  # roll centres above the CG: unstable
-        "mass": np.linspace(1200, 1800, 7),  # a Vehicle field swept too
+        "mass": np.linspace(1400, 1800, 7),  # a Vehicle field swept too
     }
     names = ["understeer_gradient", "roll_gradient", "critical_speed"]
     here = sweep(vehicle, design, 30.0, grid, metrics=names, lateral_acceleration="0.4 g")
