@@ -28,6 +28,7 @@ building at once both end with a whole library (the later rename wins, with iden
 from __future__ import annotations
 
 import ctypes
+import ctypes.util
 import hashlib
 import os
 import platform
@@ -67,7 +68,7 @@ REPLAY_SECONDS = (1.5e-6, 4.0e-10)
 #: Seconds a compiled call may take before it is considered hung (a build is killed after this).
 BUILD_TIMEOUT = 900
 
-_TEMPLATE_VERSION = 1  # bump when the C below changes meaning
+_TEMPLATE_VERSION = 2  # bump when the C below changes meaning
 
 
 def mode() -> str:
@@ -167,30 +168,82 @@ def source(function: ca.Function) -> str:
     hoist = [f"  const casadi_real* in{r} = p[{r}];" for r in range(rows_in)]
     hoist += [f"  casadi_real* out{r} = q[{r}];" for r in range(rows_out)]
     helpers = _HELPER.sub(r"static inline casadi_real \1(", code[:begin])
-    body = "\n".join("  " + line for line in body.splitlines())
+    loops, temps = _stages([line.strip() for line in body.splitlines() if not line.strip().startswith("casadi_real ")])
+    helpers = helpers.replace("#include <math.h>\n", "#include <math.h>\n#include <stdlib.h>\n" + _VECTOR_LIBM, 1)
     return f"""{helpers}
-/* rolldesign (compiled.py, template {_TEMPLATE_VERSION}): the body of {function.name()} once per design */
+/* rolldesign (compiled.py, template {_TEMPLATE_VERSION}): the body of {function.name()} once per design,
+   in {len(loops)} SIMD loop(s) of at most {STAGE} statements; values live across loops wait in t[] */
 #define RD_BLOCK {BLOCK}
-static void rd_kernel(const casadi_real* const* p, casadi_real* const* q, long m) {{
+static void rd_kernel(const casadi_real* const* p, casadi_real* const* q, long m, casadi_real* t) {{
 {chr(10).join(hoist)}
-#pragma omp simd
-  for (long k = 0; k < m; ++k) {{
-{body}
-  }}
+{chr(10).join(loops)}
 }}
 
 CASADI_SYMBOL_EXPORT void rolldesign_loop(const casadi_real* const* in, const int* is_array,
                                           casadi_real* const* out, long n) {{
   const casadi_real* p[{max(rows_in, 1)}];
   casadi_real* q[{max(rows_out, 1)}];
+  casadi_real* t = (casadi_real*) malloc(sizeof(casadi_real) * RD_BLOCK * {max(temps, 1)});
+  if (t == 0) {{ for (int r = 0; r < {rows_out}; ++r) for (long k = 0; k < n; ++k) out[r][k] = NAN; return; }}
   for (long start = 0; start < n; start += RD_BLOCK) {{
     long m = n - start < RD_BLOCK ? n - start : RD_BLOCK;
     for (int r = 0; r < {rows_in}; ++r) p[r] = is_array[r] ? in[r] + start : in[r];
     for (int r = 0; r < {rows_out}; ++r) q[r] = out[r] + start;
-    rd_kernel(p, q, m);
+    rd_kernel(p, q, m, t);
   }}
+  free(t);
 }}
 """
+
+
+#: Statements per SIMD loop: gcc 12 stops vectorising a loop body of ~10^4 statements (the transient
+#: graph has ~2.8 10^4), so a long body is cut into loops of this many, the values that live across a
+#: cut kept in per-block arrays.
+STAGE = 2500
+_VARIABLE = re.compile(r"\ba\d+\b")
+
+
+def _stages(statements: list[str]) -> tuple[list[str], int]:
+    """SIMD loops running ``statements`` (``aN=...;`` and ``outR[k]=...;``) in order, at most `STAGE` per
+    loop, and the number of temporary rows (``t``) they pass values through."""
+    cuts = list(range(0, len(statements), STAGE)) + [len(statements)]
+    live_at = {}  # cut -> variables read at or after it before being written (live-in)
+    live: set[str] = set()
+    for index in range(len(statements) - 1, -1, -1):
+        target, _, value = statements[index].partition("=")
+        if _VARIABLE.fullmatch(target):
+            live.discard(target)
+        live.update(_VARIABLE.findall(value))
+        if index in cuts:
+            live_at[index] = sorted(live)
+    slots: dict[str, int] = {}
+    for names in live_at.values():
+        for name in names:
+            slots.setdefault(name, len(slots))
+    loops = []
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        used = sorted(set(_VARIABLE.findall("\n".join(statements[a:b]))) | set(live_at.get(a, [])))
+        lines = [f"    casadi_real {', '.join(used)};"] if used else []
+        lines += [f"    {name} = t[{slots[name]} * RD_BLOCK + k];" for name in live_at.get(a, []) if a > 0]
+        lines += [f"    {statement}" for statement in statements[a:b]]
+        lines += [f"    t[{slots[name]} * RD_BLOCK + k] = {name};" for name in live_at.get(b, [])]
+        loops.append("#pragma omp simd\n  for (long k = 0; k < m; ++k) {\n" + "\n".join(lines) + "\n  }")
+    return loops, len(slots)
+
+
+def _vector_libm() -> str:
+    """Declarations that let gcc call glibc's vector math (libmvec) in the SIMD loops; glibc's math.h
+    makes them only under -ffast-math, which NaN rules out. Empty where there is no libmvec."""
+    if not sys.platform.startswith("linux") or platform.machine() != "x86_64" or not ctypes.util.find_library("mvec"):
+        return ""
+    lines = [
+        f'extern double {f}(double) __attribute__((__simd__("notinbranch")));' for f in ("exp", "log", "sin", "cos")
+    ]
+    lines.append('extern double pow(double, double) __attribute__((__simd__("notinbranch")));')
+    return "#if defined(__GNUC__) && !defined(__FAST_MATH__)\n" + "\n".join(lines) + "\n#endif\n"
+
+
+_VECTOR_LIBM = _vector_libm()
 
 
 class CompiledFunction(BulkEvaluator):
@@ -280,7 +333,7 @@ def build(function: ca.Function, code: str | None = None) -> Path | None:
             c_file.write_text(code)
             temporary = Path(folder) / path.name
             subprocess.run(
-                [*command, *FLAGS, "-o", str(temporary), str(c_file), "-lm"],
+                [*command, *FLAGS, "-o", str(temporary), str(c_file), *(["-lmvec"] if _VECTOR_LIBM else []), "-lm"],
                 capture_output=True,
                 text=True,
                 timeout=BUILD_TIMEOUT,

@@ -224,3 +224,16 @@ def test_the_source_is_the_casadi_body_in_a_simd_loop():
     code = compiled.source(_function())
     assert "#pragma omp simd" in code and "rolldesign_loop" in code
     assert "arg[" not in code.split("rd_kernel")[1] and "res[" not in code.split("rd_kernel")[1]
+
+
+def test_a_body_cut_into_many_simd_loops_gives_the_same_numbers(tmp_path, monkeypatch, sedan):
+    # the transient graph is cut into loops of compiled.STAGE statements; cut the steady-state one finely
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    monkeypatch.setattr(compiled, "STAGE", 7)
+    function = _function()
+    code = compiled.source(function)
+    assert code.count("#pragma omp simd") > 20 and "t[" in code
+    path = compiled.build(function, code)
+    vehicle, fields = _designs(sedan, 1000)
+    got = compiled.CompiledFunction(function, path).rows(*_rows(vehicle, fields))[0]
+    np.testing.assert_array_equal(got, vectorize.NumpyFunction(function).rows(*_rows(vehicle, fields))[0])
