@@ -2,7 +2,7 @@
 
 Run: python benchmarks/bulk.py [--designs N] [--transient_designs N] [--repeats R]
 Measured, same process, same designs: `rolldesign.evaluate` with numpy-array design fields, compiled
-(`rolldesign.compiled`: the library built first into a fresh temporary cache folder, which times the
+(`rolldesign.native`: the library built first into a fresh temporary cache folder, which times the
 first-use compile) and replayed with numpy (`ROLLDESIGN_COMPILE=0`); the bulk Function alone (no flags),
 into new and into reused (`Workspace`) arrays; the memory floor (writing the outputs, new and reused);
 medium arrays (10^5) in one thread and two. Peers: a hand-written vectorised numpy implementation of the
@@ -23,9 +23,10 @@ import numpy as np
 from _common import main, median_time
 
 import rolldesign as rd
-from rolldesign import compiled, vectorize
-from rolldesign.model import metrics
-from rolldesign.model.metrics import STEADY_STATE_METRICS, compiled_model
+from rolldesign import native, vectorize
+from rolldesign.model import evaluation as metrics
+from rolldesign.model.compiled import compiled_model
+from rolldesign.model.registry import STEADY_STATE_METRICS
 from rolldesign.model.symbols import vehicle_values
 from rolldesign.model.three_dof import state_space_function
 
@@ -116,18 +117,18 @@ def _random_designs(design: rd.Design, n: int, seed: int = 7) -> dict[str, np.nd
     return fields
 
 
-def first_build(names: tuple[str, ...]) -> tuple[float, compiled.BulkFunction]:
+def first_build(names: tuple[str, ...]) -> tuple[float, native.BulkFunction]:
     """Seconds to build the bulk library of ``names`` into a fresh cache folder (the first use on a
     machine), and the `BulkFunction` that then uses it (the folder stays until the process ends)."""
     folder = tempfile.mkdtemp(prefix="rolldesign-bench-")
     with _setting("XDG_CACHE_HOME", folder):
         function = metrics._evaluation("linear", metrics._needed("linear", names))
-        bulk = compiled.BulkFunction(function)
+        bulk = native.BulkFunction(function)
         tic = time.perf_counter()
-        path = compiled.build(function)
+        path = native.build(function)
         seconds = time.perf_counter() - tic
         assert path is not None, "no C compiler: nothing compiled to measure"
-        bulk._compiled = compiled.CompiledFunction(function, path)
+        bulk._compiled = native.CompiledFunction(function, path)
     return seconds, bulk
 
 
@@ -148,9 +149,9 @@ def run(designs: int = 1_000_000, repeats: int = 5, transient_designs: int = 100
 
     # evaluate(): compiled (the library just built) and replayed, interleaved so that a slower stretch of
     # the shared machine hits both alike
-    with _setting("XDG_CACHE_HOME", str(bulk._compiled.path.parents[1])), _setting("ROLLDESIGN_COMPILE", None):
+    with _setting("XDG_CACHE_HOME", str(bulk._native.path.parents[1])), _setting("ROLLDESIGN_COMPILE", None):
         evaluate()
-        assert isinstance(metrics._bulk("linear", needed).engine(designs), compiled.CompiledFunction)
+        assert isinstance(metrics._bulk("linear", needed).engine(designs), native.CompiledFunction)
         t_compiled, result = median_time(evaluate, repeats)
         with _setting("ROLLDESIGN_COMPILE", "0"):
             t_ours, replayed = median_time(evaluate, repeats)
@@ -164,7 +165,7 @@ def run(designs: int = 1_000_000, repeats: int = 5, transient_designs: int = 100
             lambda: rd.evaluate(vehicle, many, SPEED, 3.0, metrics=names, out=workspace), repeats
         )
     for name in result:
-        np.testing.assert_array_equal(result[name], replayed[name], err_msg=name)  # bit-identical (see compiled)
+        np.testing.assert_array_equal(result[name], replayed[name], err_msg=name)  # bit-identical (rolldesign.native)
 
     # the bulk Function alone (the evaluate() figures include its flags and blanking)
     rows = [vehicle_values(vehicle), [fields[n] for n in rd.Design.field_names()], [SPEED], [LATERAL_ACCELERATION], []]
@@ -241,7 +242,7 @@ def transient(vehicle: rd.Vehicle, design: rd.Design, designs: int, repeats: int
     names = tuple(rd.METRICS)
     build_seconds, bulk = first_build(names)
     rows = [vehicle_values(vehicle), [fields[n] for n in rd.Design.field_names()], [SPEED], [0.0], []]
-    t_compiled, fast = median_time(lambda: bulk._compiled.rows(*rows), repeats)
+    t_compiled, fast = median_time(lambda: bulk._native.rows(*rows), repeats)
     t_replay, slow = median_time(lambda: bulk.replay.rows(*rows), 1)
     fast, slow = fast[0], slow[0]
     same_nan = bool((np.isnan(fast) == np.isnan(slow)).all())

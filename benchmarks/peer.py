@@ -22,9 +22,9 @@ from _common import main, median_time
 from scipy.optimize import minimize
 
 import rolldesign as rd
-from rolldesign.optimize import Target, load_study, optimize
-from rolldesign.optimize.numbers import numbers_of, structure_of
-from rolldesign.optimize.problem import problem_for
+from rolldesign.optimization import Target, load_study, optimize
+from rolldesign.optimization.encoding import numbers_of, structure_of
+from rolldesign.optimization.problem import problem_for
 
 STUDY = files("rolldesign") / "examples" / "default_study.toml"
 

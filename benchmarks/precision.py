@@ -15,7 +15,7 @@ from importlib.resources import files
 import numpy as np
 from _common import main
 
-from rolldesign.optimize import Constraint, Target, load_study, optimize
+from rolldesign.optimization import Constraint, Target, load_study, optimize
 
 STUDY = files("rolldesign") / "examples" / "default_study.toml"
 

@@ -1,7 +1,7 @@
 """Benchmark: a bulk sweep of 10^8 designs split over a dask.distributed LocalCluster (2 processes).
 
 Run: python benchmarks/scatter.py [--designs N] [--workers W]
-`rolldesign.scatter.scatter_sweep` on ``Client.get_executor()``: each chunk of 2^20 designs is made,
+`rolldesign.analysis.distributed_sweep.scatter_sweep` on ``Client.get_executor()``: each chunk of 2^20 designs is made,
 evaluated (compiled where the library is cached or pays back) and reduced to a `SweepSummary` in a
 worker. Against it, in the same process: the first 10^6 designs of the same grid in one `evaluate`
 here, scaled to the whole sweep (the rate one process reaches). The cluster's start-up is not timed.
@@ -17,7 +17,7 @@ import numpy as np
 from _common import main
 
 import rolldesign as rd
-from rolldesign.scatter import scatter_sweep
+from rolldesign.analysis.distributed_sweep import scatter_sweep
 
 
 def grid_of(designs: int) -> dict[str, np.ndarray]:

@@ -12,9 +12,9 @@ import pytest
 from conftest import DEFAULT_STUDY
 
 import rolldesign as rd
-from rolldesign.optimize import Target, load_study, optimize, optimize_many
-from rolldesign.scatter import point, scatter_sweep
-from rolldesign.sweep import sweep
+from rolldesign.analysis.distributed_sweep import point, scatter_sweep
+from rolldesign.analysis.parameter_sweep import sweep
+from rolldesign.optimization import Target, load_study, optimize, optimize_many
 
 distributed = pytest.importorskip(
     "distributed", reason="dask.distributed is not installed (pip install -e '.[dev]' brings it)"

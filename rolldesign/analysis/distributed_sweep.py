@@ -1,13 +1,13 @@
 """Bulk sweeps beyond one machine: a grid of designs split into chunks over any executor.
 
-`scatter_sweep` cuts the flat index range of a grid (the outer product of its axes, as `sweep`) into
+`scatter_sweep` cuts the flat index range of a grid (the outer product of its axes, as `rolldesign.sweep`) into
 chunks and evaluates each on a `concurrent.futures`-style executor: a `ProcessPoolExecutor`, or a
 ``dask.distributed.Client(...).get_executor()`` whose workers are processes on a laptop
 (``LocalCluster``) or on a cluster. The designs of a chunk are made in the worker from its index range,
 so nothing of size N crosses the wire, and each chunk comes back *reduced* (by default to a
 `SweepSummary`: per metric the least and largest value and where they are), since 10^8 designs times
 30 metrics are 24 GB: the reduction, not the results, is what a sweep of that size can return.
-Each worker evaluates its chunks with `rolldesign.evaluate` (compiled where built, `rolldesign.compiled`)
+Each worker evaluates its chunks with `rolldesign.evaluate` (compiled where built, `rolldesign.native`)
 into one reused `rolldesign.vectorize.Workspace`.
 """
 
@@ -22,11 +22,14 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InputError
-from .model.metrics import FLAGS, evaluate, operating_point, tyre_kind, wanted_metrics
-from .params import Design, Vehicle
-from .sweep import grid_axes
-from .vectorize import Workspace
+from ..errors import InputError
+from ..model.compiled import tyre_kind
+from ..model.evaluation import evaluate, wanted_metrics
+from ..model.flags import FLAGS
+from ..model.guards import operating_point
+from ..params import Design, Vehicle
+from ..vectorize import Workspace
+from .parameter_sweep import grid_axes
 
 #: Designs per chunk (about 30 ms of compiled work, a few seconds of numpy replay): short enough to
 #: spread 10^8 designs over the workers in ~100 pieces, long enough that sending one costs nothing.
@@ -144,7 +147,7 @@ def scatter_sweep(
         A `concurrent.futures.Executor` (``ProcessPoolExecutor``, a dask client's ``get_executor()``),
         or None to run the chunks here, one after the other.
     vehicle, design, speed, grid, metrics, lateral_acceleration
-        As for `rolldesign.sweep.sweep` (the grid may sweep any `Vehicle` or `Design` field).
+        As for `rolldesign.sweep` (the grid may sweep any `Vehicle` or `Design` field).
     reduce
         ``reduce(result, start)``: what a chunk returns, from its `evaluate` result (1-D arrays, valid
         only during the call: they live in a reused workspace) and the flat grid index of its first

@@ -1,4 +1,4 @@
-"""The compiled bulk path (rolldesign.compiled): equal to the numpy replay, cached, and a fallback that
+"""The compiled bulk path (rolldesign.native): equal to the numpy replay, cached, and a fallback that
 never fails. Only the steady-state graph is compiled here (~1 s), into a pytest folder."""
 
 from __future__ import annotations
@@ -10,13 +10,14 @@ import numpy as np
 import pytest
 
 import rolldesign as rd
-from rolldesign import compiled, vectorize
-from rolldesign.model import metrics
-from rolldesign.model.metrics import STEADY_STATE_METRICS
+from rolldesign import native, simd_source, vectorize
+from rolldesign.model import evaluation as metrics
+from rolldesign.model.registry import STEADY_STATE_METRICS
+from rolldesign.model.symbols import design_values, vehicle_values
 
 NAMES = metrics._needed("linear", tuple(STEADY_STATE_METRICS))
 
-pytestmark = pytest.mark.skipif(compiled.compiler() is None, reason="no C compiler (cc / $CC) on this machine")
+pytestmark = pytest.mark.skipif(native.compiler() is None, reason="no C compiler (cc / $CC) on this machine")
 
 
 @pytest.fixture(scope="module")
@@ -61,15 +62,15 @@ def _designs(sedan, n: int, seed: int = 5, raw: bool = True):
 
 
 def _rows(vehicle, fields, speed=27.8, a_y=3.0):
-    v = metrics.vehicle_values(vehicle)
+    v = vehicle_values(vehicle)
     return [list(v), [fields[n] for n in rd.Design.field_names()], [speed], [a_y], []]
 
 
 def test_compiled_results_equal_the_replay_bit_for_bit_nan_and_all(cache, sedan):
     vehicle, fields = _designs(sedan, 40_003)  # a ragged last block of the SIMD loop
-    bulk = compiled.BulkFunction(_function())
+    bulk = native.BulkFunction(_function())
     engine = bulk.engine(40_003)
-    assert isinstance(engine, compiled.CompiledFunction)
+    assert isinstance(engine, native.CompiledFunction)
     assert engine.path.parent == cache and engine.path.exists()
     speeds = np.linspace(5.0, 60.0, 40_003)  # above the critical speed of the oversteering ones
     got = engine.rows(*_rows(vehicle, fields, speeds))[0]
@@ -85,7 +86,7 @@ def test_evaluate_flags_and_blanks_alike_compiled_or_replayed(cache, sedan, monk
     vehicle, fields = _designs(sedan, 5000, seed=8, raw=False)
     many = sedan[1].replace(**fields)
     fast = rd.evaluate(vehicle, many, "90 km/h", "0.3 g", metrics=STEADY_STATE_METRICS)
-    assert isinstance(metrics._bulk("linear", NAMES).engine(5000), compiled.CompiledFunction)
+    assert isinstance(metrics._bulk("linear", NAMES).engine(5000), native.CompiledFunction)
     monkeypatch.setenv("ROLLDESIGN_COMPILE", "0")
     slow = rd.evaluate(vehicle, many, "90 km/h", "0.3 g", metrics=STEADY_STATE_METRICS)
     assert fast.keys() == slow.keys()
@@ -102,14 +103,14 @@ def test_evaluate_flags_and_blanks_alike_compiled_or_replayed(cache, sedan, monk
 
 def test_broadcast_rows_and_threads_give_the_same_numbers(cache, sedan):
     vehicle, design = sedan
-    bulk = compiled.BulkFunction(_function())
+    bulk = native.BulkFunction(_function())
     engine = bulk.engine(1)
     kf = np.linspace(1e4, 9e4, 300)[:, None]
     hr = np.linspace(-0.05, 0.3, 250)[None, :]  # an open mesh: 75,000 designs from 550 numbers
-    d = list(metrics.design_values(design))
+    d = list(design_values(design))
     names = rd.Design.field_names()
     d[names.index("roll_stiffness_front")], d[names.index("roll_centre_height_rear")] = kf, hr
-    rows = [metrics.vehicle_values(vehicle), d, [30.0], [2.0], []]
+    rows = [vehicle_values(vehicle), d, [30.0], [2.0], []]
     one = engine.rows(*rows, threads=1)[0]
     two = engine.rows(*rows, threads=2)[0]
     np.testing.assert_array_equal(one, two)
@@ -133,39 +134,39 @@ def test_a_workspace_is_reused_from_call_to_call(cache, sedan):
 def test_two_builders_at_once_leave_one_whole_library(tmp_path, monkeypatch):
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     paths = []
-    threads = [threading.Thread(target=lambda: paths.append(compiled.build(_function()))) for _ in range(2)]
+    threads = [threading.Thread(target=lambda: paths.append(native.build(_function()))) for _ in range(2)]
     for thread in threads:
         thread.start()
     for thread in threads:
         thread.join()
     assert len(set(paths)) == 1 and paths[0] is not None
     assert [p.name for p in (tmp_path / "rolldesign").iterdir()] == [paths[0].name]  # no temporary left
-    assert isinstance(compiled.CompiledFunction(_function(), paths[0]), compiled.CompiledFunction)
+    assert isinstance(native.CompiledFunction(_function(), paths[0]), native.CompiledFunction)
 
 
 def test_a_cached_library_is_loaded_not_rebuilt(cache, monkeypatch):
-    compiled.BulkFunction(_function()).engine(1)  # built (once per module)
+    native.BulkFunction(_function()).engine(1)  # built (once per module)
     monkeypatch.setenv("ROLLDESIGN_COMPILE", "auto")
-    monkeypatch.setattr(compiled, "build", lambda *a: pytest.fail("built again"))
-    assert isinstance(compiled.BulkFunction(_function()).engine(1), compiled.CompiledFunction)
+    monkeypatch.setattr(native, "build", lambda *a: pytest.fail("built again"))
+    assert isinstance(native.BulkFunction(_function()).engine(1), native.CompiledFunction)
 
 
 def test_small_jobs_do_not_wait_for_a_build(tmp_path, monkeypatch):
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     monkeypatch.setenv("ROLLDESIGN_COMPILE", "auto")
-    bulk = compiled.BulkFunction(_function())
+    bulk = native.BulkFunction(_function())
     assert not bulk.should_build(1000) and bulk.should_build(10**9)
     assert bulk.engine(1000) is bulk.replay
     assert not (tmp_path / "rolldesign").exists()
     # the replay time spent counts: once it reaches the build time, the next call builds
     bulk._spent = bulk.build_seconds
-    assert isinstance(bulk.engine(1000), compiled.CompiledFunction)
+    assert isinstance(bulk.engine(1000), native.CompiledFunction)
 
 
 def test_rolldesign_compile_0_forces_the_replay(tmp_path, monkeypatch):
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     monkeypatch.setenv("ROLLDESIGN_COMPILE", "0")
-    bulk = compiled.BulkFunction(_function())
+    bulk = native.BulkFunction(_function())
     assert bulk.engine(10**9) is bulk.replay
     assert not (tmp_path / "rolldesign").exists()
 
@@ -174,8 +175,8 @@ def test_no_compiler_falls_back_with_one_line(tmp_path, monkeypatch, capsys, sed
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     monkeypatch.setenv("ROLLDESIGN_COMPILE", "1")
     monkeypatch.setenv("CC", "false")  # answers nothing to --version
-    monkeypatch.setattr(compiled, "_NOTED", set())
-    bulk = compiled.BulkFunction(_function())
+    monkeypatch.setattr(native, "_NOTED", set())
+    bulk = native.BulkFunction(_function())
     vehicle, fields = _designs(sedan, 100)
     out = bulk.rows(*_rows(vehicle, fields))[0]
     np.testing.assert_array_equal(out, bulk.replay.rows(*_rows(vehicle, fields))[0])
@@ -192,8 +193,8 @@ def test_a_failing_compiler_falls_back_with_one_line(tmp_path, monkeypatch, caps
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
     monkeypatch.setenv("ROLLDESIGN_COMPILE", "1")
     monkeypatch.setenv("CC", str(fake))
-    monkeypatch.setattr(compiled, "_NOTED", set())
-    bulk = compiled.BulkFunction(_function())
+    monkeypatch.setattr(native, "_NOTED", set())
+    bulk = native.BulkFunction(_function())
     vehicle, fields = _designs(sedan, 100)
     out = bulk.rows(*_rows(vehicle, fields))[0]
     np.testing.assert_array_equal(out, bulk.replay.rows(*_rows(vehicle, fields))[0])
@@ -205,7 +206,7 @@ def test_a_failing_compiler_falls_back_with_one_line(tmp_path, monkeypatch, caps
 def test_a_bad_setting_is_a_one_line_input_error(monkeypatch):
     monkeypatch.setenv("ROLLDESIGN_COMPILE", "yes")
     with pytest.raises(rd.InputError, match="ROLLDESIGN_COMPILE = 'yes': expected 0, 1 or auto"):
-        compiled.mode()
+        native.mode()
 
 
 @pytest.mark.parametrize("total", [1, 5000, 16383, 40_000, 100_000, 3 * 65536 + 17, 10**6])
@@ -221,19 +222,19 @@ def test_parts_cover_the_batch_and_share_medium_ones(total):
 
 
 def test_the_source_is_the_casadi_body_in_a_simd_loop():
-    code = compiled.source(_function())
+    code = simd_source.source(_function())
     assert "#pragma omp simd" in code and "rolldesign_loop" in code
     assert "arg[" not in code.split("rd_kernel")[1] and "res[" not in code.split("rd_kernel")[1]
 
 
 def test_a_body_cut_into_many_simd_loops_gives_the_same_numbers(tmp_path, monkeypatch, sedan):
-    # the transient graph is cut into loops of compiled.STAGE statements; cut the steady-state one finely
+    # the transient graph is cut into loops of simd_source.STAGE statements; cut the steady-state one finely
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
-    monkeypatch.setattr(compiled, "STAGE", 7)
+    monkeypatch.setattr(simd_source, "STAGE", 7)
     function = _function()
-    code = compiled.source(function)
+    code = simd_source.source(function)
     assert code.count("#pragma omp simd") > 20 and "t[" in code
-    path = compiled.build(function, code)
+    path = native.build(function, code)
     vehicle, fields = _designs(sedan, 1000)
-    got = compiled.CompiledFunction(function, path).rows(*_rows(vehicle, fields))[0]
+    got = native.CompiledFunction(function, path).rows(*_rows(vehicle, fields))[0]
     np.testing.assert_array_equal(got, vectorize.NumpyFunction(function).rows(*_rows(vehicle, fields))[0])
