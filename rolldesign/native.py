@@ -46,6 +46,7 @@ import casadi as ca
 import numpy as np
 
 from .errors import InputError
+from .output import write_atomic
 from .simd_source import _VECTOR_LIBM, BLOCK, CodeError, source
 from .vectorize import BulkEvaluator, NumpyFunction, Workspace
 
@@ -200,7 +201,7 @@ def build(function: ca.Function, code: str | None = None) -> Path | None:
         path.parent.mkdir(parents=True, exist_ok=True)
         with tempfile.TemporaryDirectory(dir=path.parent, prefix=".build-") as folder:
             c_file = Path(folder) / f"{function.name()}.c"
-            c_file.write_text(code)
+            write_atomic(c_file, code)  # (a temporary folder: deleted, whole or not, with it)
             temporary = Path(folder) / path.name
             subprocess.run(
                 [*command, *FLAGS, "-o", str(temporary), str(c_file), *(["-lmvec"] if _VECTOR_LIBM else []), "-lm"],
