@@ -235,8 +235,8 @@ def build_parser() -> argparse.ArgumentParser:
     op.add_argument(
         "--method",
         choices=("ipopt", "sqp"),
-        default="ipopt",
-        help="NLP solver: ipopt (default) or sqp (SQP first, IPOPT where it fails; faster on linear-tyre studies)",
+        default="sqp",
+        help="NLP solver: sqp (default: SQP first, IPOPT where its answer does not hold) or ipopt (IPOPT alone)",
     )
     op.set_defaults(run=_cmd_optimize)
 

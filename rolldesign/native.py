@@ -51,7 +51,17 @@ from .simd_source import _VECTOR_LIBM, BLOCK, CodeError, source
 from .vectorize import BulkEvaluator, NumpyFunction, Workspace
 
 #: Compiler flags (see the module docstring); the C file and ``-o`` follow them.
-FLAGS = ("-O3", "-march=native", "-fopenmp-simd", "-fno-math-errno", "-ffp-contract=off", "-fPIC", "-shared")
+FLAGS = (
+    "-O3",
+    "-march=native",
+    "-fopenmp-simd",
+    "-fno-math-errno",
+    "-ffp-contract=off",
+    "-fno-builtin-sin",
+    "-fno-builtin-cos",
+    "-fPIC",
+    "-shared",
+)
 #: Largest relative difference between compiled and replayed results, where they are not bit-identical
 #: (only the C library's exp, log, atan2, ... against numpy's own, one or two ulp, amplified by the
 #: conditioning of the graph; the transient metrics' unrolled eigen-solves stay below it).
@@ -167,7 +177,7 @@ class CompiledFunction(BulkEvaluator):
 _NOTED: set[str] = set()
 
 
-def _note(message: str) -> None:
+def note(message: str) -> None:
     """One line on stderr, once per process and message."""
     if message not in _NOTED:
         _NOTED.add(message)
@@ -192,7 +202,7 @@ def build(function: ca.Function, code: str | None = None) -> Path | None:
     code = source(function) if code is None else code
     path = library_path(function, code)
     if path is None:
-        _note(f"no C compiler ({os.environ.get('CC') or 'cc'}): bulk evaluation uses the numpy replay")
+        note(f"no C compiler ({os.environ.get('CC') or 'cc'}): bulk evaluation uses the numpy replay")
         return None
     if path.exists():
         return path
@@ -213,10 +223,10 @@ def build(function: ca.Function, code: str | None = None) -> Path | None:
             os.replace(temporary, path)  # atomic: a reader sees no library or the whole one
     except subprocess.CalledProcessError as exc:
         reason = (exc.stderr or exc.stdout or "").strip().splitlines()
-        _note(f"compiling {function.name()} failed ({reason[0] if reason else exc}): using the numpy replay")
+        note(f"compiling {function.name()} failed ({reason[0] if reason else exc}): using the numpy replay")
         return None
     except (OSError, subprocess.SubprocessError) as exc:
-        _note(f"compiling {function.name()} failed ({exc}): using the numpy replay")
+        note(f"compiling {function.name()} failed ({exc}): using the numpy replay")
         return None
     return path
 
@@ -274,13 +284,13 @@ class BulkFunction:
             self._checked = True
             if compiler() is None:
                 self._failed = True
-                _note(f"no C compiler ({os.environ.get('CC') or 'cc'}): bulk evaluation uses the numpy replay")
+                note(f"no C compiler ({os.environ.get('CC') or 'cc'}): bulk evaluation uses the numpy replay")
                 return None
             try:
                 self._code = source(self.function)
             except CodeError as exc:
                 self._failed = True
-                _note(f"{exc}: using the numpy replay")
+                note(f"{exc}: using the numpy replay")
                 return None
             path = library_path(self.function, self._code)
             if path is not None and path.exists():
@@ -298,7 +308,7 @@ class BulkFunction:
             return CompiledFunction(self.function, path)
         except (OSError, AttributeError) as exc:
             self._failed = True
-            _note(f"loading {path.name} failed ({exc}): using the numpy replay")
+            note(f"loading {path.name} failed ({exc}): using the numpy replay")
             return None
 
     def rows(

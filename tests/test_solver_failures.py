@@ -25,7 +25,7 @@ def two_iterations(monkeypatch):
 
 
 def test_not_converged_is_reported_as_the_last_iterate_not_an_optimum(two_iterations):
-    result = optimize(load_study(DEFAULT))
+    result = optimize(load_study(DEFAULT), method="ipopt")  # IPOPT's own report (SQP would not stop at 2)
     assert not result.success
     assert result.status == "Maximum_Iterations_Exceeded" and result.iterations == 2
     assert result.design_status == "not optimal: IPOPT's last iterate (IPOPT stopped: Maximum_Iterations_Exceeded)"
@@ -44,7 +44,7 @@ def test_not_converged_is_reported_as_the_last_iterate_not_an_optimum(two_iterat
 
 
 def test_cli_exits_1_and_marks_the_json(two_iterations, capsys):
-    assert main(["optimize", "--json"]) == 1
+    assert main(["optimize", "--method", "ipopt", "--json"]) == 1
     data = json.loads(capsys.readouterr().out)
     assert data["success"] is False and data["optimal"] is False
     assert data["status"] == "Maximum_Iterations_Exceeded"
@@ -52,13 +52,13 @@ def test_cli_exits_1_and_marks_the_json(two_iterations, capsys):
 
 
 def test_infeasible_study_is_not_optimal_and_exits_1(capsys):
-    assert main(["optimize", str(INFEASIBLE), "--json"]) == 1
+    assert main(["optimize", str(INFEASIBLE), "--method", "ipopt", "--json"]) == 1  # IPOPT's status and report
     data = json.loads(capsys.readouterr().out)
     assert (data["success"], data["optimal"]) == (False, False)
     assert data["status"] == "Infeasible_Problem_Detected"
     assert data["design_status"] == "not optimal: the least-violation design (the constraints conflict)"
     assert [c["metric"] for c in data["conflicts"]] == ["understeer_gradient"]
-    assert main(["optimize", str(INFEASIBLE)]) == 1
+    assert main(["optimize", str(INFEASIBLE), "--method", "ipopt"]) == 1
     report = capsys.readouterr().out
     assert "NOT SOLVED: the design below is NOT OPTIMAL (IPOPT: Infeasible_Problem_Detected" in report
     assert "Design (NOT OPTIMAL: the least-violation design" in report
@@ -82,7 +82,7 @@ def test_nan_at_the_starting_point_is_reported_as_such(capfd):
         variables=(Variable("roll_steer_rear", -0.01, 0.01),),
         targets=(Target("natural_frequency", "1 Hz", speed=1.5 * critical),),
     )
-    result = optimize(study)
+    result = optimize(study, method="ipopt")  # IPOPT's status and message (SQP's first try adds iterations)
     assert not result.success and result.status == "Invalid_Number_Detected" and result.iterations == 0
     assert result.message.startswith("IPOPT stopped at the starting point (Invalid_Number_Detected)")
     assert "NOT an optimum" in result.message and "P'^2 <= 0" in result.message

@@ -10,6 +10,7 @@ import pytest
 from conftest import DEFAULT_STUDY, STUDIES
 
 from rolldesign.optimization import load_study, optimize
+from rolldesign.optimization import problem as problem_module
 
 DEFAULT = DEFAULT_STUDY
 
@@ -19,7 +20,7 @@ DEFAULT = DEFAULT_STUDY
 )
 def test_sqp_answers_as_ipopt_does(path):
     study = load_study(path)
-    ipopt, sqp = optimize(study), optimize(study, method="sqp")
+    ipopt, sqp = optimize(study, method="ipopt"), optimize(study, method="sqp")
     assert ipopt.success and sqp.success
     assert sqp.solver == "sqpmethod" and ipopt.solver == "ipopt"
     assert sqp.objective == pytest.approx(ipopt.objective, rel=1e-5)
@@ -38,13 +39,17 @@ def test_sqp_answers_as_ipopt_does(path):
     assert all(abs(r.per_percent) < 1e-3 * largest for name, r in by_name.items() if name not in listed)
 
 
-def test_where_sqp_fails_ipopt_answers():
-    study = load_study(STUDIES / "roll_balance_tyres.toml")  # load-sensitive tyres: SQP runs out of iterations
-    ipopt, sqp = optimize(study), optimize(study, method="sqp")
+def test_where_sqp_fails_ipopt_answers(monkeypatch):
+    # SQP held to 2 iterations (in a fresh solver cache), so that it runs out of them on this study
+    options = problem_module.Problem.sqp_options
+    monkeypatch.setattr(problem_module.Problem, "sqp_options", lambda self: {**options(self), "max_iter": 2})
+    monkeypatch.setattr(problem_module, "_PROBLEMS", {})
+    study = load_study(STUDIES / "roll_balance_tyres.toml")  # load-sensitive tyres
+    ipopt, sqp = optimize(study, method="ipopt"), optimize(study, method="sqp")
     assert sqp.solver.startswith("ipopt after sqpmethod (") and sqp.success
     assert sqp.objective == ipopt.objective and sqp.design == ipopt.design
     conflict = load_study(STUDIES / "infeasible_roll_versus_understeer.toml")
-    a, b = optimize(conflict), optimize(conflict, method="sqp")
+    a, b = optimize(conflict, method="ipopt"), optimize(conflict, method="sqp")
     assert not a.success and not b.success and b.solver.startswith("ipopt after sqpmethod")
     assert b.message == a.message and b.design == a.design
 

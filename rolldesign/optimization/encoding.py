@@ -17,7 +17,7 @@ from ..model.compiled import tyre_kind, tyre_values
 from ..model.symbols import design_values, vehicle_values
 from ..params import Design, Vehicle
 from .problem import Problem, Structure
-from .reevaluation import DEFAULT_SPEED, baseline_read
+from .reevaluation import DEFAULT_SPEED, baseline_read, read_metrics
 from .study import OperatingPoint, Study, baseline_value
 
 if TYPE_CHECKING:
@@ -67,7 +67,8 @@ class Numbers:
 def numbers_of(study: Study, problem: Problem) -> Numbers:
     vehicle, design = study.vehicle, study.design
     items = reads(study)
-    baseline_reads = [baseline_read(vehicle, design, metric, point) for metric, point in items]
+    names = read_metrics(study)
+    baseline_reads = [baseline_read(vehicle, design, metric, point, names) for metric, point in items]
     nt = len(study.targets)
     lower = [v.lower for v in study.variables]
     upper = [v.upper for v in study.variables]
@@ -101,11 +102,21 @@ def numbers_of(study: Study, problem: Problem) -> Numbers:
 
 
 def decode(study: Study, problem: Problem, z: np.ndarray, numbers: Numbers) -> tuple[Vehicle, Design]:
-    """The car at a scaled decision vector (the study's vehicle with its varied fields, e.g. its tyres kept)."""
+    """The car at a scaled decision vector (the study's vehicle with its varied fields, e.g. its tyres kept).
+
+    The last answer is kept: a solve decodes its design for the re-check and again for its `Result`.
+    """
+    key = (study, problem, numbers, np.asarray(z, dtype=float).tobytes())
+    if _LAST_DECODED and all(a is b for a, b in zip(_LAST_DECODED[0][:3], key[:3])) and _LAST_DECODED[0][3] == key[3]:
+        return _LAST_DECODED[1]
     vehicle_vec, design_vec = problem.car(z, numbers.p)
     vehicle = study.vehicle.replace(**dict(zip(Vehicle.field_names(), np.asarray(vehicle_vec).ravel().tolist())))
     design = Design(**dict(zip(Design.field_names(), np.asarray(design_vec).ravel().tolist())))
+    _LAST_DECODED[:] = [key, (vehicle, design)]
     return vehicle, design
+
+
+_LAST_DECODED: list = []  # [(study, problem, numbers, z bytes), (vehicle, design)]: same objects, same z
 
 
 def scaled(study: Study, result: Result) -> np.ndarray:

@@ -11,7 +11,7 @@ from ..errors import RolldesignError
 from ..params import Design, Vehicle
 from .encoding import Numbers, decode
 from .problem import Problem
-from .reevaluation import baseline_read
+from .reevaluation import baseline_read, read_metrics
 from .result import ConstraintResult
 from .study import Study
 
@@ -32,9 +32,10 @@ def constraint_rows(
     study: Study, vehicle: Vehicle, design: Design, numbers: Numbers, lam_g: np.ndarray
 ) -> list[ConstraintResult]:
     nt = len(study.targets)
+    names = read_metrics(study)
     rows = []
     for i, c in enumerate(study.constraints):
-        value = baseline_read(vehicle, design, c.metric, c.point)  # NaN where the design has no such value
+        value = baseline_read(vehicle, design, c.metric, c.point, names)  # NaN where the design has none
         margins = [value - c.min if c.min is not None else math.inf, c.max - value if c.max is not None else math.inf]
         margin = min(margins) if math.isfinite(value) else -math.inf
         scale = numbers.constraint_scales[i]

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import RolldesignError
 from . import feasibility
 from .elastic import elastic_design
 from .encoding import Numbers, decode, reads
@@ -13,7 +12,7 @@ from .feasibility import CONSTRAINT_TOLERANCE, constraint_rows
 from .messages import conflict_message, target_notes
 from .postoptimal import requirement_sensitivities, target_gradients
 from .problem import Problem
-from .reevaluation import DEFAULT_SPEED, baseline_read, evaluated
+from .reevaluation import DEFAULT_SPEED, LazyMetrics, baseline_read, read_metrics
 from .result import Result, TargetResult
 from .solvers import Solve
 from .study import OperatingPoint, Study
@@ -54,7 +53,7 @@ def result_of(
             t.speed,
             t.lateral_acceleration,
             t.value,
-            baseline_read(vehicle, design, t.metric, t.point),  # NaN where the design has none
+            baseline_read(vehicle, design, t.metric, t.point, read_metrics(study)),  # NaN where it has none
             numbers.baseline_reads[i],
             t.weight,
         )
@@ -95,8 +94,8 @@ def result_of(
         message = "IPOPT converged but a constraint fails on re-evaluation: the design is not feasible"
     notes = target_notes(study, problem, numbers, z, targets)
     point = _report_point(study)
-    before = _metrics_or_empty(study.vehicle, study.design, point)
-    after = _metrics_or_empty(vehicle, design, point)
+    before = LazyMetrics(study.vehicle, study.design, point)
+    after = LazyMetrics(vehicle, design, point)
     return Result(
         success=success,
         status=run.status,
@@ -122,14 +121,6 @@ def result_of(
         requirement_sensitivities=requirement_sensitivities(study, problem, numbers, run) if success else (),
         target_gradients=target_gradients(study, problem, numbers, z),
     )
-
-
-def _metrics_or_empty(vehicle, design, point: OperatingPoint) -> dict[str, float]:
-    """Every metric at the report point, or {} where the car has no steady state there."""
-    try:
-        return dict(evaluated(vehicle, design, point.speed, point.lateral_acceleration))
-    except RolldesignError:
-        return {}
 
 
 def _report_point(study: Study) -> OperatingPoint:

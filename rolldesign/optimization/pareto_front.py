@@ -55,7 +55,12 @@ def _value(result: Result, objective: Objective) -> float:
 
 
 def pareto(
-    study: Study, first: str | Objective, second: str | Objective, points: int = 11, warm_start: bool = True
+    study: Study,
+    first: str | Objective,
+    second: str | Objective,
+    points: int = 11,
+    warm_start: bool = True,
+    jit: bool = False,
 ) -> ParetoFront:
     """The Pareto front of two metrics over the study's variables and constraints.
 
@@ -70,6 +75,8 @@ def pareto(
         Number of points on the front, including both ends.
     warm_start
         Start each point from the previous one (continuation along the front).
+    jit
+        Compile the NLP's functions once for all the front's solves (`optimize`'s ``jit``).
 
     The ends are the optima of each metric alone; in between, the first metric is optimised with the
     second constrained to evenly spaced levels between its values at the two ends.
@@ -81,8 +88,8 @@ def pareto(
         if objective.metric is None or objective.metric not in KNOWN_METRICS:
             raise InputError(f"pareto: unknown metric {objective.metric!r}")
     base = study.replace(targets=(), objective=_regularised(first))
-    alone_first = optimize(base)
-    alone_second = optimize(base.replace(objective=_regularised(second)))
+    alone_first = optimize(base, jit=jit)
+    alone_second = optimize(base.replace(objective=_regularised(second)), jit=jit)
     for end, name in ((alone_first, first.metric), (alone_second, second.metric)):
         if not end.success:
             raise InputError(f"pareto: optimising {name} alone fails ({end.status}): {end.message}")
@@ -95,7 +102,7 @@ def pareto(
             second.metric, speed=second.speed, lateral_acceleration=second.lateral_acceleration, **bound
         )
         result = optimize(
-            base.replace(constraints=(*study.constraints, epsilon)), initial=previous if warm_start else None
+            base.replace(constraints=(*study.constraints, epsilon)), initial=previous if warm_start else None, jit=jit
         )
         results.append(result)
         if result.success:

@@ -15,6 +15,7 @@ from typing import ClassVar
 
 import casadi as ca
 
+from .. import native
 from ..interrupts import deferred_interrupt
 from ..model.compiled import compiled_model
 from ..model.registry import MODE_METRICS, RESPONSE_METRICS
@@ -218,16 +219,15 @@ class Problem:
     def _nlp(self) -> dict:
         return {"x": self.z, "p": self.params.vector, "f": self.f, "g": self.g}
 
-    @cached_property
-    def sqp_solver(self) -> ca.Function:
-        """SQP (CasADi ``sqpmethod``, exact Hessian, qpOASES QPs) on the same NLP: the opt-in fast path.
-
-        qpOASES prints a licence banner when built and messages on failed QPs, straight to the file
-        descriptors, so it is built (and run, `numbers.run_sqp`) quietly.
-        """
-        options = {
-            "qpsol": "qpoases",
-            "qpsol_options": {"printLevel": "none", "error_on_fail": False},
+    def sqp_options(self) -> dict:
+        return {
+            # DAQP (a dual active-set QP solver for small dense QPs) cold-starts every QP, so a solve does not
+            # depend on what the solver solved before (qpOASES hot-starts from its last QP: answers that
+            # differ in the last bits between a serial run and a process pool); DAQP needs a convex QP, so
+            # the exact Hessian's negative eigenvalues are reflected (the iterates' KKT point is unchanged)
+            "qpsol": "daqp",
+            "qpsol_options": {"error_on_fail": False},
+            "convexify_strategy": "eigen-reflect",
             "max_iter": SQP_MAX_ITER,
             "tol_pr": 1e-10,
             "tol_du": 1e-10,
@@ -237,7 +237,25 @@ class Problem:
             "print_time": 0,
             "error_on_fail": False,
         }
-        return _nlpsol("rolldesign_study_sqp", "sqpmethod", self._nlp, options, quiet=True)
+
+    @cached_property
+    def sqp_solver(self) -> ca.Function:
+        """SQP (CasADi ``sqpmethod``, exact Hessian, qpOASES QPs) on the same NLP: the default's first try.
+
+        qpOASES prints a licence banner when built and messages on failed QPs, straight to the file
+        descriptors, so it is built (and run, `solvers.run_sqp`) quietly.
+        """
+        return _nlpsol("rolldesign_study_sqp", "sqpmethod", self._nlp, self.sqp_options(), quiet=True)
+
+    @cached_property
+    def jit_sqp_solver(self) -> ca.Function | None:
+        """`sqp_solver` with the NLP's functions compiled (`jit_options`); None where that cannot be."""
+        return _jit_nlpsol("rolldesign_study_sqp_jit", "sqpmethod", self._nlp, self.sqp_options())
+
+    @cached_property
+    def jit_solver(self) -> ca.Function | None:
+        """`solver` (IPOPT) with the NLP's functions compiled (`jit_options`); None where that cannot be."""
+        return _jit_nlpsol("rolldesign_study_jit", "ipopt", self._nlp, self.options(False))
 
     @cached_property
     def elastic_solver(self) -> ca.Function:
@@ -254,6 +272,30 @@ def _nlpsol(name: str, plugin: str, nlp: dict, options: dict, quiet: bool = Fals
     """Build a solver, holding Ctrl-C meanwhile (CasADi's C++ may drop it); ``quiet``: its output discarded."""
     with deferred_interrupt(), silenced_output() if quiet else nullcontext():
         return ca.nlpsol(name, plugin, nlp, options)
+
+
+def jit_options() -> dict | None:
+    """CasADi's jit through the system C compiler (``$CC``, else ``cc``; ``-O1``: the NLP's functions
+    compile in ~2 s and run ~2x faster than CasADi's virtual machine), or None without one or with
+    ``ROLLDESIGN_COMPILE=0`` (the bulk path's switch, `rolldesign.native`)."""
+    found = native.compiler()
+    if native.mode() == "0" or found is None:
+        return None
+    command, _ = found
+    return {"jit": True, "compiler": "shell", "jit_options": {"compiler": " ".join(command), "flags": ["-O1"]}}
+
+
+def _jit_nlpsol(name: str, plugin: str, nlp: dict, options: dict) -> ca.Function | None:
+    """`_nlpsol` with `jit_options`; None (with a one-line note on stderr) where it cannot build."""
+    jit = jit_options()
+    if jit is None:
+        native.note("jit: no C compiler (or ROLLDESIGN_COMPILE=0): the NLP's functions run uncompiled")
+        return None
+    try:
+        return _nlpsol(name, plugin, nlp, {**options, **jit}, quiet=True)
+    except RuntimeError as exc:
+        native.note(f"jit: compiling the NLP's functions failed ({str(exc).splitlines()[0][:120]}): uncompiled")
+        return None
 
 
 #: Iterations of the SQP fast path before it gives up and IPOPT solves (a failing SQP is slow).

@@ -5,31 +5,82 @@ several points several times."""
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator, Mapping
 from functools import lru_cache
 
 from ..errors import RolldesignError
 from ..model.evaluation import evaluate
 from ..params import Design, Vehicle
-from .study import OperatingPoint
+from .study import OperatingPoint, Study
 
 #: The speed at which a metric is read when its study gives none (100 km/h) [m/s].
 DEFAULT_SPEED = 100 / 3.6
 
 
+def read_metrics(study: Study) -> tuple[str, ...]:
+    """The metrics a study reads (targets, constraints, objective): all the re-check evaluates (issue 17:
+    every metric of the model, the transient ones included, cost twice as much)."""
+    names = [t.metric for t in study.targets] + [c.metric for c in study.constraints]
+    if study.objective.metric:
+        names.append(study.objective.metric)
+    return tuple(dict.fromkeys(names))
+
+
 @lru_cache(maxsize=512)
-def evaluated(vehicle: Vehicle, design: Design, speed: float, lateral_acceleration: float) -> dict[str, float]:
-    """`evaluate`, memoised: a solve reads the same design at the same points several times."""
-    return evaluate(vehicle, design, speed, lateral_acceleration)
+def evaluated(
+    vehicle: Vehicle, design: Design, speed: float, lateral_acceleration: float, metrics: tuple[str, ...] | None = None
+) -> dict[str, float]:
+    """`evaluate` (of ``metrics``, default all), memoised: a solve reads the same design at the same
+    points several times."""
+    return evaluate(vehicle, design, speed, lateral_acceleration, metrics=metrics)
 
 
-def metric_at(vehicle: Vehicle, design: Design, metric: str, point: OperatingPoint) -> float:
-    return evaluated(vehicle, design, point.speed or DEFAULT_SPEED, point.lateral_acceleration or 0.0)[metric]
+def metric_at(
+    vehicle: Vehicle, design: Design, metric: str, point: OperatingPoint, metrics: tuple[str, ...] | None = None
+) -> float:
+    """``metric`` at ``point``, from one evaluation of ``metrics`` (which must hold it; default all)."""
+    speed, a_y = point.speed or DEFAULT_SPEED, point.lateral_acceleration or 0.0
+    return evaluated(vehicle, design, speed, a_y, metrics)[metric]
 
 
-def baseline_read(vehicle: Vehicle, design: Design, metric: str, point: OperatingPoint) -> float:
+def baseline_read(
+    vehicle: Vehicle, design: Design, metric: str, point: OperatingPoint, metrics: tuple[str, ...] | None = None
+) -> float:
     """A metric of the baseline, or NaN where the baseline has none (e.g. beyond its limit): the
     optimiser may well find designs that do, so this is not an error; reports show it as undefined."""
     try:
-        return metric_at(vehicle, design, metric, point)
+        return metric_at(vehicle, design, metric, point, metrics)
     except RolldesignError:
         return math.nan
+
+
+class LazyMetrics(Mapping):
+    """Every metric of a car at a point (SI), evaluated on first read, {} where the car has no steady
+    state there: a `Result` carries two, read by reports and JSON, not by the solve (issue 17)."""
+
+    def __init__(self, vehicle: Vehicle, design: Design, point: OperatingPoint):
+        self._args = (vehicle, design, point.speed, point.lateral_acceleration)
+        self._values: dict[str, float] | None = None
+
+    def _all(self) -> dict[str, float]:
+        if self._values is None:
+            try:
+                self._values = dict(evaluated(*self._args))
+            except RolldesignError:
+                self._values = {}
+        return self._values
+
+    def __getitem__(self, name: str) -> float:
+        return self._all()[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._all())
+
+    def __len__(self) -> int:
+        return len(self._all())
+
+    def __repr__(self) -> str:
+        return repr(self._all())
+
+    def __reduce__(self):  # pickled (to or from a worker process) as the plain dict
+        return dict, (self._all(),)

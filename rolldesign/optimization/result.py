@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
 
 from ..model.registry import metric_info
@@ -113,8 +114,8 @@ class Result:
     targets: tuple[TargetResult, ...]
     constraints: tuple[ConstraintResult, ...]
     metrics_point: OperatingPoint
-    metrics_before: dict[str, float]
-    metrics_after: dict[str, float]
+    metrics_before: Mapping[str, float]  # every metric at metrics_point (evaluated when first read)
+    metrics_after: Mapping[str, float]
     iterations: int
     solve_time: float
     starts: int = 1

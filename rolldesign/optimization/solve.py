@@ -1,5 +1,6 @@
-"""`optimize`: solve a study with IPOPT (multi-start, optionally in processes), check the answer
-independently and assemble the `Result`; `optimize_many` solves many studies.
+"""`optimize`: solve a study (SQP first with the verified IPOPT fallback, or IPOPT; multi-start, optionally
+in processes), check the answer independently and assemble the `Result`; `optimize_many` solves many
+studies.
 
 Parallel work goes to processes, never threads (CasADi solvers are not thread-safe to share): pass
 any `concurrent.futures.Executor` whose workers are processes -- a `ProcessPoolExecutor`, or e.g.
@@ -19,10 +20,10 @@ import numpy as np
 from ..errors import InputError
 from ..params import whole_number
 from . import feasibility
-from .encoding import numbers_of, scaled, structure_of
+from .encoding import Numbers, numbers_of, scaled, structure_of
 from .outcome import result_of
 from .parallel import check_parallel, in_chunks, process_pool, size_of, stopped
-from .problem import problem_for
+from .problem import Problem, problem_for
 from .result import Result
 from .solvers import METHODS, Solve, fallback, run_ipopt, run_sqp
 from .starts import latin_hypercube
@@ -37,9 +38,10 @@ def optimize(
     initial: Result | None = None,
     workers: int = 1,
     executor: Executor | None = None,
-    method: str = "ipopt",
+    method: str = "sqp",
+    jit: bool = False,
 ) -> Result:
-    """Solve a design study with IPOPT.
+    """Solve a design study: SQP first, IPOPT where SQP's answer does not hold (or ``method="ipopt"``).
 
     Parameters
     ----------
@@ -65,11 +67,17 @@ def optimize(
         per worker; ``workers`` > 1 then says how many workers the executor has (default: its
         ``_max_workers`` if it has one, else the number of cores).
     method
-        ``"ipopt"`` (default), or ``"sqp"``: CasADi's SQP method (exact Hessian, qpOASES) first, 5-10x
-        faster on the smooth linear-tyre studies (`benchmarks/resolve.py`); where it does not
+        ``"sqp"`` (default): CasADi's SQP method (exact Hessian, qpOASES) first, several times faster
+        than IPOPT on the smooth linear-tyre studies and exact on active bounds (an interior-point
+        solver stops within its tolerance of them; `benchmarks/precision.py`); where it does not
         converge, or its answer fails the independent re-evaluation, IPOPT solves from the same start,
         so the answer is never less right, only sometimes slower (the load-sensitive study, conflicting
-        constraints). ``Result.solver`` says which solver's answer it is.
+        constraints). ``"ipopt"``: IPOPT alone. ``Result.solver`` says which solver's answer it is.
+    jit
+        Compile the NLP's functions to machine code (CasADi's jit, the system C compiler) before
+        solving: ~2 s once per process and study structure, then every solve faster; pays where many
+        solves share a structure (multi-start, `pareto`, `optimize_many`). Without a compiler, or with
+        ``ROLLDESIGN_COMPILE=0``, a one-line note says so and the solve runs uncompiled.
 
     Returns
     -------
@@ -87,14 +95,14 @@ def optimize(
     if starts > 1:
         points += list(latin_hypercube(starts - 1, len(study.variables), seed))
     check_parallel(workers, executor)
-    task = (study, method)
+    task = (study, method, jit)
     if executor is not None and len(points) > 1:
         runs = in_chunks(executor, _solve_points, task, points, size_of(executor, workers))
     elif workers > 1 and len(points) > 1:
         with process_pool(workers) as pool:
             runs = in_chunks(pool, _solve_points, task, points, workers)
     else:
-        runs = _solve_points(task, points, verbose)
+        runs = _solve_points(task, points, verbose, (problem, numbers))
     good = [run for run, ok in runs if ok]
     best = min(good or [run for run, _ in runs], key=lambda r: r.objective if math.isfinite(r.objective) else math.inf)
     reached = sum(abs(r.objective - best.objective) <= 1e-6 * max(1.0, abs(best.objective)) for r in good)
@@ -114,25 +122,31 @@ def optimize(
 
 
 def _solve_points(
-    task: tuple[Study, str], points: Sequence[np.ndarray], verbose: bool = False
+    task: tuple[Study, str, bool],
+    points: Sequence[np.ndarray],
+    verbose: bool = False,
+    prepared: tuple[Problem, Numbers] | None = None,
 ) -> list[tuple[Solve, bool]]:
-    """Solve a (study, method) from each starting point; each run with whether it is feasible on
-    re-evaluation (an SQP answer that is not is solved again by IPOPT).
+    """Solve a (study, method, jit) from each starting point; each run with whether it is feasible on
+    re-evaluation (an SQP answer that is not is solved again by IPOPT). ``prepared``: the study's
+    problem and numbers when the caller has them.
 
     Also the task a worker process runs: the solver is built once per process and structure.
     """
-    study, method = task
-    problem = problem_for(structure_of(study))
-    numbers = numbers_of(study, problem)
+    study, method, jit = task
+    if prepared is None:
+        problem = problem_for(structure_of(study))
+        prepared = problem, numbers_of(study, problem)
+    problem, numbers = prepared
     runs = []
     for z0 in points:
         if stopped():  # the parent was interrupted: its answer is not wanted
             break
         sqp = method == "sqp" and not verbose  # (the verbose log is IPOPT's)
-        run = run_sqp(problem, numbers, z0) if sqp else run_ipopt(problem, numbers, z0, verbose)
+        run = run_sqp(problem, numbers, z0, jit) if sqp else run_ipopt(problem, numbers, z0, verbose, jit)
         feasible = run.converged and feasibility.feasible(study, problem, numbers, run.z)
         if sqp and not feasible:  # not converged, or a constraint fails on re-evaluation: IPOPT decides
-            run = fallback(run, run_ipopt(problem, numbers, z0, False))
+            run = fallback(run, run_ipopt(problem, numbers, z0, False, jit))
             feasible = run.converged and feasibility.feasible(study, problem, numbers, run.z)
         runs.append((run, feasible))
     return runs
@@ -155,7 +169,7 @@ def optimize_many(
     executor
         A process-based `concurrent.futures.Executor` to solve on (see the module notes).
     **options
-        Passed to `optimize` for every study (``starts``, ``seed``, ``verbose``).
+        Passed to `optimize` for every study (``starts``, ``seed``, ``verbose``, ``method``, ``jit``).
 
     Returns
     -------

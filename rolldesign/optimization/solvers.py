@@ -63,14 +63,16 @@ def call_solver(solver, quiet: bool = True, **arguments) -> tuple[dict, float]:
         return out, time.perf_counter() - tic
 
 
-def run_ipopt(problem: Problem, numbers: Numbers, z0: np.ndarray, verbose: bool) -> Solve:
-    solver = problem.verbose_solver if verbose else problem.solver
+def run_ipopt(problem: Problem, numbers: Numbers, z0: np.ndarray, verbose: bool, jit: bool = False) -> Solve:
+    """One solve with `Problem.solver` (``jit``: its compiled twin where it builds)."""
+    solver = problem.verbose_solver if verbose else (jit and problem.jit_solver) or problem.solver
     return _solve_of(solver, *call_solver(solver, not verbose, **_arguments(numbers, z0)))
 
 
-def run_sqp(problem: Problem, numbers: Numbers, z0: np.ndarray) -> Solve:
-    """One solve with `Problem.sqp_solver`."""
-    solve = _solve_of(problem.sqp_solver, *call_solver(problem.sqp_solver, **_arguments(numbers, z0)))
+def run_sqp(problem: Problem, numbers: Numbers, z0: np.ndarray, jit: bool = False) -> Solve:
+    """One solve with `Problem.sqp_solver` (``jit``: its compiled twin where it builds)."""
+    solver = (jit and problem.jit_sqp_solver) or problem.sqp_solver
+    solve = _solve_of(solver, *call_solver(solver, **_arguments(numbers, z0)))
     solve.solver = "sqpmethod"
     return solve
 

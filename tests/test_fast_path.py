@@ -1,0 +1,86 @@
+"""The fast default of `optimize` (issue 17): SQP first (deterministic: the same answer whatever was solved
+before), a re-check that evaluates only what the study reads, every metric of the Result on demand,
+and the opt-in jit with its fallback."""
+
+from __future__ import annotations
+
+import pickle
+
+import pytest
+from conftest import DEFAULT_STUDY
+
+import rolldesign as rd
+from rolldesign import native
+from rolldesign.optimization import Target, load_study, optimize, reevaluation
+from rolldesign.optimization import problem as problem_module
+from rolldesign.optimization.encoding import numbers_of, structure_of
+
+
+def test_the_default_is_sqp_and_independent_of_what_was_solved_before():
+    study = load_study(DEFAULT_STUDY)
+    first = optimize(study)
+    assert first.solver == "sqpmethod" and first.success
+    other = study.replace(targets=(Target("understeer_gradient", "3.5 deg/g"), *study.targets[1:]))
+    optimize(other, starts=3, seed=9)  # a different history for the solver
+    again = optimize(study)
+    assert again.objective == first.objective and again.design == first.design  # bit for bit
+    ipopt = optimize(study, method="ipopt")
+    assert first.objective == pytest.approx(ipopt.objective, rel=1e-5)  # (IPOPT: within its tolerance)
+    assert first.objective <= ipopt.objective * (1 + 1e-9)  # on its active bounds, not within a tolerance
+
+
+def test_the_recheck_evaluates_only_the_metrics_the_study_reads(monkeypatch):
+    study = load_study(DEFAULT_STUDY).replace(
+        targets=(Target("understeer_gradient", "2.7 deg/g"), *load_study(DEFAULT_STUDY).targets[1:])
+    )
+    asked = []
+    evaluate = reevaluation.evaluate
+
+    def recording(vehicle, design, speed, lateral_acceleration, metrics=None):
+        asked.append(metrics)
+        return evaluate(vehicle, design, speed, lateral_acceleration, metrics=metrics)
+
+    monkeypatch.setattr(reevaluation, "evaluate", recording)
+    reevaluation.evaluated.cache_clear()
+    result = optimize(study)
+    reads = reevaluation.read_metrics(study)
+    assert set(reads) == {"understeer_gradient", "damping_ratio", "roll_gradient", "natural_frequency"} | {
+        "inner_wheel_load_front",
+        "inner_wheel_load_rear",
+    }
+    assert asked and all(metrics == reads for metrics in asked)  # never every metric during the solve
+    # every metric of the optimum at the report point, when read, equal to evaluate's
+    after = dict(result.metrics_after)
+    assert None in asked  # (now evaluated, on demand)
+    want = rd.evaluate(
+        result.vehicle, result.design, result.metrics_point.speed, result.metrics_point.lateral_acceleration
+    )
+    assert after.keys() == want.keys() and all(after[k] == want[k] or after[k] != after[k] for k in want)
+    assert pickle.loads(pickle.dumps(result)).metrics_after == after  # crosses to and from worker processes
+
+
+def test_jit_gives_the_uncompiled_optimum(monkeypatch):
+    if native.compiler() is None:
+        pytest.skip("no C compiler (cc / $CC) on this machine")
+    monkeypatch.setattr(problem_module, "_PROBLEMS", {})
+    study = load_study(DEFAULT_STUDY)
+    plain, compiled = optimize(study), optimize(study, jit=True)
+    problem = problem_module.problem_for(structure_of(study))
+    assert problem.jit_sqp_solver is not None  # it was built and used
+    assert compiled.success and compiled.solver == "sqpmethod"
+    assert compiled.objective == pytest.approx(plain.objective, rel=1e-9)
+    for v in study.variables:
+        assert compiled.variable_value(v.name) == pytest.approx(plain.variable_value(v.name), rel=1e-7, abs=1e-10)
+    assert numbers_of(study, problem).p  # (the same parameter vector for both)
+
+
+def test_without_compilation_jit_falls_back_with_one_line(monkeypatch, capsys):
+    monkeypatch.setattr(problem_module, "_PROBLEMS", {})
+    monkeypatch.setattr(native, "_NOTED", set())
+    monkeypatch.setenv("ROLLDESIGN_COMPILE", "0")
+    study = load_study(DEFAULT_STUDY)
+    result = optimize(study, jit=True)
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "jit:" in err and "uncompiled" in err
+    plain = optimize(study)
+    assert result.objective == plain.objective and result.design == plain.design
