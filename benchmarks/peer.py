@@ -158,6 +158,12 @@ def run(solves: int = 60) -> dict:
         out = hand.solve(n.lbg, n.ubg)
         peer_times.append(time.perf_counter() - tic)
         agreement.append(abs(out.fun - result.objective) / max(1e-12, abs(result.objective)))
+    optimize(cases[0], jit=True)  # build the compiled NLP functions once (not timed)
+    jit_times = []
+    for study in cases:
+        tic = time.perf_counter()
+        optimize(study, jit=True)
+        jit_times.append(time.perf_counter() - tic)
     ours, theirs = statistics.median(ours_times), statistics.median(peer_times)
     solver = statistics.median(solver_times)
     # one evaluate() of the optimum on every metric, against only the metrics the study reads
@@ -174,6 +180,7 @@ def run(solves: int = 60) -> dict:
         "evaluate_all_metrics_ms": t_all * 1e3,
         "evaluate_read_metrics_ms": t_read * 1e3,
         "slsqp_peer_median_ms": theirs * 1e3,
+        "jit_optimize_median_ms": statistics.median(jit_times) * 1e3,
         "speedup_over_peer": theirs / ours,
         "objective_agreement_max_relative": max(agreement),
         "solvers_used": sorted(solvers),
@@ -190,6 +197,7 @@ def report(r: dict) -> str:
             f"{r['around_the_solver_share']:.0%})",
             f"  one evaluate(): every metric {r['evaluate_all_metrics_ms']:.3f} ms, the study's "
             f"{r['evaluate_read_metrics_ms']:.3f} ms",
+            f"  optimize(jit=True), median           {r['jit_optimize_median_ms']:8.2f} ms",
             f"  plain-Python formulas + SLSQP (FD)   {r['slsqp_peer_median_ms']:8.2f} ms",
             f"  speed-up over the peer               {r['speedup_over_peer']:8.1f} x    (goal >= 10x; "
             f"objectives agree to {r['objective_agreement_max_relative']:.1e})",

@@ -53,12 +53,12 @@ def run(solves: int = 100) -> dict:
     tic = time.perf_counter()
     assert Problem(structure_of(study)).solver is not None  # a fresh build: symbolic NLP + IPOPT instance
     build = time.perf_counter() - tic
-    optimize(studies[0])  # the cached build every later solve reuses (not timed)
+    optimize(studies[0], method="ipopt")  # the cached build every later solve reuses (not timed)
 
     solver_times, full_times, iterations, objectives = [], [], [], []
     for s in studies:
         tic = time.perf_counter()
-        result = optimize(s)
+        result = optimize(s, method="ipopt")
         full_times.append(time.perf_counter() - tic)
         solver_times.append(result.solve_time)
         iterations.append(result.iterations)
@@ -115,7 +115,7 @@ def report(r: dict) -> str:
             f"  speed-up over SLSQP-FD               {r['speedup_over_slsqp_fd']:8.1f} x    (goal >= 10x; "
             f"{r['speedup_over_slsqp_fd_full_optimize']:.1f}x counting the whole optimize())",
             f"  objectives agree to (median, relative) {r['objective_agreement_median_relative']:.1e}",
-            f"  method='sqp' (opt-in), median        {r['sqp_median_resolve_ms']:8.2f} ms   "
+            f"  method='sqp' (the default), median   {r['sqp_median_resolve_ms']:8.2f} ms   "
             f"({r['sqp_speedup_over_ipopt']:.1f}x IPOPT; objectives within "
             f"{r['sqp_objective_agreement_max_relative']:.1e}"
             f"; answered by {', '.join(r['sqp_solvers_used'])})",

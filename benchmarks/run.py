@@ -22,7 +22,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import bulk  # noqa: E402
 import multistart  # noqa: E402
 import peer  # noqa: E402
+import precision  # noqa: E402
 import resolve  # noqa: E402
+import scatter  # noqa: E402
 
 
 def machine() -> dict:
@@ -61,6 +63,11 @@ def markdown(summary: dict) -> str:
             f"{p['solver_call_median_ms']:.2f} ms)",
             f"the same NLP in plain Python formulas + scipy SLSQP, finite differences: "
             f"{p['slsqp_peer_median_ms']:.1f} ms, so {p['speedup_over_peer']:.1f}× (goal ≤ 0.6 ms, ≥ 10×)",
+        ),
+        (
+            "the same with `jit=True` (compiled NLP functions)",
+            f"{p['jit_optimize_median_ms']:.2f} ms",
+            "builds once per process and study structure (~2 s)",
         ),
         (
             "where the time goes in `optimize()`",
@@ -119,6 +126,25 @@ def markdown(summary: dict) -> str:
             f"`map` {mps(b['function_map_designs_per_second'])}",
         ),
     ]
+    if "precision" in summary:
+        q = summary["precision"]
+        rows.append(
+            (
+                f"precision on active bounds, {q['studies']} studies",
+                f"SQP (default): {q['sqp']['off_bound_above_1e-9']} studies off a bound by > 1e-9 "
+                f"(largest {q['sqp']['largest_off_bound']:.0e})",
+                f"IPOPT: {q['ipopt']['off_bound_above_1e-9']} (largest {q['ipopt']['largest_off_bound']:.0e})",
+            )
+        )
+    if "scatter" in summary:
+        c = summary["scatter"]
+        rows.append(
+            (
+                f"bulk sweep of {c['designs']:.0e} designs on a dask `LocalCluster` ({c['workers']} processes)",
+                f"{c['seconds']:.0f} s, {mps(c['designs_per_second'])}",
+                f"{c['speedup_over_one_process']:.2f}× one process ({mps(c['one_process_designs_per_second'])})",
+            )
+        )
     machine = summary["machine"]
     head = (
         f"Measured on {machine['cores']} cores ({machine['processor']}), Python {machine['python']}, "
@@ -146,6 +172,13 @@ def main() -> None:
     print(bulk.report(r), flush=True)
     summary["multistart"] = r = multistart.run(16 if args.quick else 64, 2, 1 if args.quick else 3)
     print(multistart.report(r), flush=True)
+    summary["precision"] = r = precision.run(10 if args.quick else 50)
+    print(precision.report(r), flush=True)
+    try:
+        summary["scatter"] = r = scatter.run(3_000_000 if args.quick else 100_000_000)
+        print(scatter.report(r), flush=True)
+    except ImportError:
+        print("scatter: dask.distributed is not installed (pip install -e '.[dev]'): skipped", flush=True)
     b = summary["bulk"]
     summary["goals"] = {
         "optimize_median_at_most_0.6_ms": summary["peer"]["optimize_median_ms"] <= 0.6,
