@@ -149,7 +149,7 @@ def run(designs: int = 1_000_000, repeats: int = 5, transient_designs: int = 100
 
     # evaluate(): compiled (the library just built) and replayed, interleaved so that a slower stretch of
     # the shared machine hits both alike
-    with _setting("XDG_CACHE_HOME", str(bulk._native.path.parents[1])), _setting("ROLLDESIGN_COMPILE", None):
+    with _setting("XDG_CACHE_HOME", str(bulk._compiled.path.parents[1])), _setting("ROLLDESIGN_COMPILE", None):
         evaluate()
         assert isinstance(metrics._bulk("linear", needed).engine(designs), native.CompiledFunction)
         t_compiled, result = median_time(evaluate, repeats)
@@ -242,15 +242,19 @@ def transient(vehicle: rd.Vehicle, design: rd.Design, designs: int, repeats: int
     names = tuple(rd.METRICS)
     build_seconds, bulk = first_build(names)
     rows = [vehicle_values(vehicle), [fields[n] for n in rd.Design.field_names()], [SPEED], [0.0], []]
-    t_compiled, fast = median_time(lambda: bulk._native.rows(*rows), repeats)
+    t_compiled, fast = median_time(lambda: bulk._compiled.rows(*rows), repeats)
     t_replay, slow = median_time(lambda: bulk.replay.rows(*rows), 1)
     fast, slow = fast[0], slow[0]
     same_nan = bool((np.isnan(fast) == np.isnan(slow)).all())
     finite = np.isfinite(slow) & np.isfinite(fast)
     difference = float(np.max(np.abs(fast - slow)[finite] / np.maximum(np.abs(slow[finite]), 1e-300)))
-    matrices = vectorize.NumpyFunction(state_space_function())
-    a = matrices.rows(vehicle_values(vehicle), [fields[n] for n in rd.Design.field_names()], [SPEED])[0]
-    stack = np.ascontiguousarray(np.moveaxis(a.reshape(4, 4, designs), -1, 0).transpose(0, 2, 1))  # column-major A
+    function = state_space_function()
+    a = vectorize.NumpyFunction(function).rows(
+        vehicle_values(vehicle), [fields[n] for n in rd.Design.field_names()], [SPEED]
+    )[0]
+    rows_of, columns_of = function.sparsity_out(0).get_triplet()  # A's structural nonzeros
+    stack = np.zeros((designs, 4, 4))
+    stack[:, rows_of, columns_of] = a.T
     t_eig, _ = median_time(lambda: np.linalg.eigvals(stack), repeats)
     return {
         "transient_designs": designs,
