@@ -84,7 +84,8 @@ def markdown(summary: dict) -> str:
             f"bulk steady-state metrics ({b['metrics']}), {b['designs']:.0e} designs, `evaluate()`",
             f"{mps(b['compiled_designs_per_second'])} compiled ({mps(b['compiled_workspace_designs_per_second'])}"
             f" into a reused `out=`), {b['threads']} threads",
-            f"numpy replay {mps(b['replay_designs_per_second'])} ({b['compiled_speedup_over_replay']:.1f}× slower); "
+            f"numpy replay {mps(b['replay_designs_per_second'])} "
+            f"(compiled: {b['compiled_speedup_over_replay']:.1f}× its speed); "
             f"hand-written numpy {mps(b['hand_written_numpy_designs_per_second'])}; goal ≥ 30 M/s",
         ),
         (
@@ -106,7 +107,8 @@ def markdown(summary: dict) -> str:
                 f"bulk with the transient metrics, {b['transient_designs']:,} designs",
                 f"{b['transient_compiled_designs_per_second'] / 1e3:.0f} k designs/s compiled",
                 f"numpy replay {b['transient_replay_designs_per_second'] / 1e3:.0f} k/s "
-                f"({b['transient_speedup_over_replay']:.1f}× slower); LAPACK `eigvals` of the state matrices "
+                f"(compiled: {b['transient_speedup_over_replay']:.1f}× its speed); "
+                "LAPACK `eigvals` of the state matrices "
                 f"alone {b['transient_eigvals_designs_per_second'] / 1e3:.0f} k/s; goal ≥ 500 k/s",
             )
         )

@@ -99,10 +99,12 @@ CASADI_SYMBOL_EXPORT void rolldesign_loop(const casadi_real* const* in, const in
 """
 
 
-#: Statements per SIMD loop: gcc 12 stops vectorising a loop body of ~10^4 statements (the transient
-#: graph has ~2.8 10^4), so a long body is cut into loops of this many, the values that live across a
-#: cut kept in per-block arrays.
-STAGE = 2500
+#: Statements per SIMD loop. gcc 12 stops vectorising a loop body of ~10^4 statements (the transient graph
+#: has ~2.8 10^4); a body cut into loops of this many (the values that live across a cut kept in per-block
+#: arrays) lets it try each, but on the transient graph most loops still stay scalar (their if-converted
+#: branches) while the per-block arrays add memory traffic: 0.7x the single loop's speed measured
+#: (`benchmarks/bulk.py`). So a body is cut only beyond this many statements (the tests cut finely).
+STAGE = 1_000_000
 _VARIABLE = re.compile(r"\ba\d+\b")
 
 
