@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from ..progress import progress_bar
 from .result import Result
 from .solve import optimize
 from .study import KNOWN_METRICS, Constraint, Objective, Study
@@ -61,6 +62,7 @@ def pareto(
     points: int = 11,
     warm_start: bool = True,
     jit: bool = False,
+    progress: bool | None = None,
 ) -> ParetoFront:
     """The Pareto front of two metrics over the study's variables and constraints.
 
@@ -77,6 +79,9 @@ def pareto(
         Start each point from the previous one (continuation along the front).
     jit
         Compile the NLP's functions once for all the front's solves (`optimize`'s ``jit``).
+    progress
+        A progress bar of the points (tqdm): True always, False never, None (default) where stderr
+        is a terminal or in a notebook.
 
     The ends are the optima of each metric alone; in between, the first metric is optimised with the
     second constrained to evenly spaced levels between its values at the two ends.
@@ -88,26 +93,32 @@ def pareto(
         if objective.metric is None or objective.metric not in KNOWN_METRICS:
             raise InputError(f"pareto: unknown metric {objective.metric!r}")
     base = study.replace(targets=(), objective=_regularised(first))
-    alone_first = optimize(base, jit=jit)
-    alone_second = optimize(base.replace(objective=_regularised(second)), jit=jit)
-    for end, name in ((alone_first, first.metric), (alone_second, second.metric)):
-        if not end.success:
-            raise InputError(f"pareto: optimising {name} alone fails ({end.status}): {end.message}")
-    levels = np.linspace(_value(alone_first, second), _value(alone_second, second), points)
-    results = [alone_first]
-    previous = alone_first
-    for level in levels[1:-1]:
-        bound = {"min": level} if second.sense == "maximize" else {"max": level}
-        epsilon = Constraint(
-            second.metric, speed=second.speed, lateral_acceleration=second.lateral_acceleration, **bound
-        )
-        result = optimize(
-            base.replace(constraints=(*study.constraints, epsilon)), initial=previous if warm_start else None, jit=jit
-        )
-        results.append(result)
-        if result.success:
-            previous = result
-    results.append(alone_second)
+    with progress_bar(points, "front", progress) as bar:
+        alone_first = optimize(base, progress=False, jit=jit)
+        alone_second = optimize(base.replace(objective=_regularised(second)), progress=False, jit=jit)
+        bar.update(2)
+        for end, name in ((alone_first, first.metric), (alone_second, second.metric)):
+            if not end.success:
+                raise InputError(f"pareto: optimising {name} alone fails ({end.status}): {end.message}")
+        levels = np.linspace(_value(alone_first, second), _value(alone_second, second), points)
+        results = [alone_first]
+        previous = alone_first
+        for level in levels[1:-1]:
+            bound = {"min": level} if second.sense == "maximize" else {"max": level}
+            epsilon = Constraint(
+                second.metric, speed=second.speed, lateral_acceleration=second.lateral_acceleration, **bound
+            )
+            result = optimize(
+                base.replace(constraints=(*study.constraints, epsilon)),
+                initial=previous if warm_start else None,
+                progress=False,
+                jit=jit,
+            )
+            results.append(result)
+            bar.update(1)
+            if result.success:
+                previous = result
+        results.append(alone_second)
     return ParetoFront(
         first,
         second,
