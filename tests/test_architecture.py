@@ -26,7 +26,7 @@ MAX_LINES = 400
 #: compiled evaluation. A module not matched here (a new one) is held to the cycle rule and the
 #: explicit rules below only; give it its layer here.
 LAYERS = (
-    ("base", ("errors", "units", "interrupts", "output", "progress", "vectorize")),
+    ("base", ("errors", "units", "interrupts", "output", "progress", "vectorize", "simd_source", "native")),
     # a .tir file and the tyre equations the car inputs read their linear stiffnesses from (docs/tyres.md)
     ("tyre data", ("mf_coefficients", "tir", "model.geometry", "model.tyre", "model.magic_formula")),
     ("inputs", ("params", "plausibility", "files", "tyre_input", "suspension", "suspension.*")),

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
 from typing import TYPE_CHECKING
 
@@ -118,8 +119,8 @@ class Result:
     targets: tuple[TargetResult, ...]
     constraints: tuple[ConstraintResult, ...]
     metrics_point: OperatingPoint
-    metrics_before: dict[str, float]
-    metrics_after: dict[str, float]
+    metrics_before: Mapping[str, float]  # every metric at metrics_point (evaluated when first read)
+    metrics_after: Mapping[str, float]
     iterations: int
     solve_time: float
     starts: int = 1
