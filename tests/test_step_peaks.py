@@ -10,7 +10,7 @@ import casadi as ca
 import control
 import numpy as np
 import pytest
-from conftest import random_cars
+from conftest import DEFAULT_STUDY, random_cars
 from hypothesis import HealthCheck, assume, given, settings
 
 import rolldesign as rd
@@ -107,3 +107,41 @@ def test_step_peaks_agree_with_python_control_on_random_cars(cars):
                     assert m[name] < step.PEAK_TOLERANCE
             compared += 1
     assert compared >= 6
+
+
+def test_the_default_study_improves_the_exact_model_response():
+    study = rd.load_study(DEFAULT_STUDY)
+    result = rd.optimize(study)
+    assert result.success
+    V = 100 / 3.6
+    before = rd.evaluate(study.vehicle, study.design, V)
+    after = rd.evaluate(result.vehicle, result.design, V)
+    assert after["yaw_rate_overshoot"] <= before["yaw_rate_overshoot"] + 1e-9
+    assert after["yaw_damping_ratio"] > before["yaw_damping_ratio"]
+    gradient = [rd.evaluate(c.vehicle, c.design, V)["understeer_gradient"] for c in (study, result)]
+    assert abs(gradient[1] - 2.5 * math.pi / 180 / 9.80665) < abs(gradient[0] - 2.5 * math.pi / 180 / 9.80665)
+    assert result.proxy_watch == ()  # it reads no equivalent 2-DOF metric
+
+
+def test_a_study_of_the_equivalent_two_dof_damping_is_watched_and_warned(tmp_path):
+    # the old default study: zeta' = 0.8 of the equivalent 2-DOF model; the exact model moves the other way
+    text = DEFAULT_STUDY.read_text().replace('car = "sedan.toml"', f'car = "{(DEFAULT_STUDY.parent / "sedan.toml")}"')
+    text = text.replace('metric = "yaw_damping_ratio"', 'metric = "damping_ratio"').replace(
+        "value = 0.7", "value = 0.8"
+    )
+    text = text.replace('metric = "yaw_natural_frequency"', 'metric = "natural_frequency"')
+    before, after = text.index("[[constraint]]"), text.index("[[constraint]]", text.index("[[constraint]]") + 1)
+    path = tmp_path / "proxy.toml"
+    path.write_text(text[:before] + text[after:])  # without the overshoot constraint
+    result = rd.optimize(rd.load_study(path))
+    assert result.success
+    (watch,) = result.proxy_watch
+    assert watch.speed == pytest.approx(100 / 3.6)
+    assert watch.after["damping_ratio"] == pytest.approx(0.8, abs=1e-3)
+    assert watch.after["yaw_damping_ratio"] < watch.before["yaw_damping_ratio"]  # measured 0.663 -> 0.518
+    assert watch.after["yaw_rate_overshoot"] > watch.before["yaw_rate_overshoot"]
+    assert "the other way" in watch.warning and "\n" not in watch.warning
+    assert "Equivalent 2-DOF proxy vs exact 3-DOF model" in result.report() and watch.warning in result.report()
+    assert result.to_dict()["proxy_watch"][0]["after"]["yaw_damping_ratio"] == pytest.approx(
+        watch.after["yaw_damping_ratio"]
+    )

@@ -13,6 +13,7 @@ from .feasibility import CONSTRAINT_TOLERANCE, constraint_rows
 from .messages import conflict_message, target_notes
 from .postoptimal import requirement_sensitivities, target_gradients
 from .problem import Problem
+from .proxy_watch import proxy_watch
 from .reevaluation import DEFAULT_SPEED, baseline_read, evaluated
 from .result import Result, TargetResult
 from .solvers import Solve
@@ -121,6 +122,7 @@ def result_of(
         notes=tuple(notes),
         requirement_sensitivities=requirement_sensitivities(study, problem, numbers, run) if success else (),
         target_gradients=target_gradients(study, problem, numbers, z),
+        proxy_watch=proxy_watch(study, vehicle, design),
     )
 
 

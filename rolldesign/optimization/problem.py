@@ -17,6 +17,7 @@ import casadi as ca
 
 from ..interrupts import deferred_interrupt
 from ..model.compiled import compiled_model
+from ..model.modes import CROSSING_BAND
 from ..model.registry import MODE_METRICS, RESPONSE_METRICS
 from ..output import silenced_output
 from ..params import Design, Vehicle
@@ -30,6 +31,9 @@ MIN_NATURAL_FREQUENCY_SQUARED = 1e-2
 NEEDS_OSCILLATORY_YAW = {"natural_frequency", "damping_ratio"}
 #: Guard: max real eigenvalue <= -this [1/s] wherever a step or frequency response is read.
 MIN_DECAY_RATE = 1e-2
+#: Mode metrics blended near a yaw/roll crossing (docs/transient.md M1): wherever one is read, the yaw
+#: participation share is kept >= 1/2 + modes.CROSSING_BAND, so the value read is the mode's own.
+LABELLED_MODE_METRICS = {"yaw_natural_frequency", "yaw_damping_ratio", "roll_natural_frequency", "roll_damping_ratio"}
 #: Guard (load-sensitive tyres): lateral_acceleration_limit >= this * |a_y| at every read.
 LIMIT_MARGIN = 1.01
 
@@ -54,6 +58,7 @@ class Structure:
         - ("yaw", i): read i needs an oscillatory yaw mode of the equivalent 2-DOF model;
         - ("inertia", None): a 3-DOF mode or response is read: a positive-definite mass matrix;
         - ("stable", i): read i is a step or frequency response, which needs a stable 3-DOF car;
+        - ("modes", i): read i is a yaw/roll mode metric: the modes must not be near a crossing (M1);
         - ("limit", i): load-sensitive tyres: read i's lateral acceleration must be below the limit.
         """
         reads = (*self.targets, *self.constraints, *([self.objective_metric] if self.objective_metric else []))
@@ -62,6 +67,7 @@ class Structure:
         if any(name in MODE_METRICS or name in RESPONSE_METRICS for name in reads):
             guards.append(("inertia", None))
         guards += [("stable", i) for i, name in enumerate(reads) if name in RESPONSE_METRICS]
+        guards += [("modes", i) for i, name in enumerate(reads) if name in LABELLED_MODE_METRICS]
         if self.kind == "load_sensitive":
             guards += [("limit", i) for i in range(len(reads))]
         return tuple(guards)
@@ -162,6 +168,10 @@ class Problem:
             elif kind == "stable":
                 g.append(-metric("max_real_eigenvalue", i, lateral_acceleration=0.0))
                 label, lower = "stable 3-DOF car: max real eigenvalue < 0", MIN_DECAY_RATE
+            elif kind == "modes":
+                g.append(metric("yaw_mode_participation", i, lateral_acceleration=0.0))
+                lower = 0.5 + CROSSING_BAND
+                label = f"yaw and roll modes told apart: yaw participation share >= {lower:g} (no crossing)"
             else:
                 a_y = ca.fabs(P["lateral_acceleration"][i])
                 g.append(metric("lateral_acceleration_limit", i) - LIMIT_MARGIN * a_y)

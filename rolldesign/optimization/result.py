@@ -125,6 +125,8 @@ class Result:
     target_gradients: tuple[tuple[int, str, float], ...] = ()  # (target index, variable, d metric / d variable, SI)
     #: The solver whose answer this is: "ipopt", "sqpmethod" or "ipopt after sqpmethod (<its status>)".
     solver: str = "ipopt"
+    #: Where the study reads the equivalent 2-DOF yaw mode: the exact 3-DOF counterparts (`proxy_watch`).
+    proxy_watch: tuple = ()
 
     def variable_value(self, name: str, which: str = "after") -> float:
         vehicle, design = (self.vehicle, self.design) if which == "after" else (self.baseline_vehicle, self.baseline)
@@ -187,6 +189,7 @@ class Result:
                 {"target": self.targets[i].metric, "variable": name, "derivative": finite_or_none(value)}
                 for i, name, value in self.target_gradients
             ],
+            "proxy_watch": [w.to_dict() for w in self.proxy_watch],
             "iterations": self.iterations,
             "solve_time": self.solve_time,
             "starts": self.starts,
@@ -284,6 +287,25 @@ class Result:
                 "What the requirements cost (objective change if each moves by 1 % of its scale)",
                 format_table(rows, ("requirement", "d objective")),
             ]
+        lines += self._proxy_lines()
         for note in self.notes:
             lines += ["", f"note: {note}"]
         return "\n".join(lines)
+
+    def _proxy_lines(self) -> list[str]:
+        """The proxy watch: equivalent 2-DOF metrics the study reads next to the exact 3-DOF ones."""
+        lines = []
+        for watch in self.proxy_watch:
+            rows = [
+                (name, _shown(name, watch.before[name]), _shown(name, watch.after[name]), _unit(name))
+                for name in watch.before
+            ]
+            at = OperatingPoint(watch.speed, None).label()
+            lines += [
+                "",
+                f"Equivalent 2-DOF proxy vs exact 3-DOF model at {at}",
+                format_table(rows, ("metric", "before", "after", "unit")),
+            ]
+            if watch.warning:
+                lines.append(f"warning: {watch.warning}")
+        return lines

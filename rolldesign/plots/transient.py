@@ -40,7 +40,10 @@ def step_figure(vehicle: Vehicle, design: Design, speed: float, duration: float 
         ax.grid(True, **GRID)
     figure_legend(fig, axes[0])
     axes[-1].set_xlabel(axis_label("time", "s"))
-    fig.suptitle(f"Step steer (per deg road-wheel angle) at {kmh(speed)}: 3-DOF vs equivalent 2-DOF")
+    fig.suptitle(
+        f"Step steer (per deg road-wheel angle) at {kmh(speed)}, a_y = 0 (linearised about straight running): "
+        "3-DOF vs equivalent 2-DOF"
+    )
     return fig
 
 
@@ -67,7 +70,10 @@ def bode_figure(vehicle: Vehicle, design: Design, speed: float):
         for row in range(2):
             axes[row, col].grid(True, which="both", **GRID)
     figure_legend(fig, axes[0, 0])
-    fig.suptitle(f"Frequency response per steer at {kmh(speed)}: 3-DOF vs equivalent 2-DOF")
+    fig.suptitle(
+        f"Frequency response per steer at {kmh(speed)}, a_y = 0 (linearised about straight running): "
+        "3-DOF vs equivalent 2-DOF"
+    )
     return fig
 
 
@@ -100,7 +106,7 @@ def root_locus_figure(vehicle: Vehicle, design: Design, max_speed_kmh: float = 2
     for data, label, marker in ((locus.yaw, "3-DOF yaw", "o"), (locus.roll, "3-DOF roll", "s")):
         sc = ax.scatter(
             data.real.ravel(),
-            data.imag.ravel() / (2 * math.pi),
+            data.imag.ravel(),
             c=np.repeat(speeds_kmh, 2),
             s=12,
             marker=marker,
@@ -109,7 +115,7 @@ def root_locus_figure(vehicle: Vehicle, design: Design, max_speed_kmh: float = 2
         )
     ax.scatter(
         locus.two_dof.real.ravel(),
-        locus.two_dof.imag.ravel() / (2 * math.pi),
+        locus.two_dof.imag.ravel(),
         c="none",
         s=14,
         edgecolors="red",
@@ -119,7 +125,8 @@ def root_locus_figure(vehicle: Vehicle, design: Design, max_speed_kmh: float = 2
     fig.colorbar(sc, ax=ax, label=axis_label("speed", "km/h"))
     ax.axvline(0.0, color="k", lw=0.8)
     ax.set_xlabel(axis_label("real part", "1/s"))
-    ax.set_ylabel(axis_label("imaginary part", "Hz"))
+    ax.set_ylabel(axis_label("imaginary part", "rad/s"))
+    ax.set_aspect("equal", adjustable="datalim")  # one unit on both axes: damping angles are true
     title = f"Root locus, 5-{max_speed_kmh:.0f} km/h: 3-DOF modes vs equivalent 2-DOF"
     if skipped:
         title += f" ({len(skipped)} speeds without converged modes left out)"
