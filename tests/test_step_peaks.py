@@ -72,7 +72,7 @@ def test_a_response_without_overshoot_has_zero_overshoot_and_an_infinite_peak_ti
 
 def _car_speeds():
     @given(random_cars())
-    @settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+    @settings(max_examples=8, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.filter_too_much])
     def collect(car):
         vehicle, design = car
         assume(rd.evaluate(vehicle, design, 20.0, metrics=["effective_roll_stiffness"])["roll_stable"] == 1.0)

@@ -170,7 +170,7 @@ def partial_fractions(numerator, first, second):
 
 def _path_vehicle(v, d, coupling):
     """The vehicle on the continuation path: I_phi lowered so that I_phi - (m_S h_s)^2/m - I_xz^2/I is kept."""
-    fields = {name: getattr(v, name) for name in Vehicle.field_names()}
+    fields = dict(vars(v)) if isinstance(v, SimpleNamespace) else {n: getattr(v, n) for n in Vehicle.field_names()}
     fields["roll_inertia"] = v.roll_inertia - (1 - coupling**2) * inertial_coupling(v, d)
     return SimpleNamespace(**fields)
 

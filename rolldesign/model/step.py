@@ -21,8 +21,9 @@ real part of the roots of factor i, |E_c| <= e^(rho t) and |E_s| <= e^(rho t) mi
 
     sup_{t >= T} |y/y_ss - 1| <= S(T) = sum_i e^(rho_i T) (|A_i| + |B_i| min(1/|kappa_i|, max(T, 1/|rho_i|)))  (T2)
 
-(sup_{t >= T} t e^(rho (t - T)) = max(T, 1/|rho|) up to a factor <= 1). The search runs on a first grid
-over `TIME_CONSTANTS` slowest time constants (best value p_1 found there), then on a second grid up to the
+(sup_{t >= T} t e^(rho (t - T)) = max(T, 1/|rho|) up to a factor <= 1). The search runs over
+`TIME_CONSTANTS` slowest time constants (two grids: the first `EARLY_PERIODS` periods of the fastest
+oscillation, then the rest; best value p_1 found there), then on a third grid up to the
 tail time T* with S(T*) <= eps = max(p_1 - 1, `PEAK_TOLERANCE`) for every output (T3, by the fixed point
 T <- max_i ln(2 C_i(T)/eps)/|rho_i|, C_i the bracket of T2, which only grows with T). After T* no value
 exceeds p_1 (or 1 + `PEAK_TOLERANCE`), so the best of both grids, refined by Newton steps on dy/dt = 0, is
@@ -42,8 +43,10 @@ from .geometry import Expr
 from .modes import max_real_part, memoised_by_identity, mode_factors, partial_fractions
 from .three_dof import state_space_matrices
 
-#: Grid points of the first search grid (peak and 90 % crossing), and of the tail grid.
+#: Grid points of each of the two first search grids (peak and 90 % crossing), and of the tail grid.
 GRID_POINTS = 100
+#: The first grid covers this many periods of the fastest oscillation (10 points a period).
+EARLY_PERIODS = 10.0
 TAIL_GRID_POINTS = 100
 #: The first grid ends at this many time constants of the slowest mode (capped at `MAX_TIME`).
 TIME_CONSTANTS = 7.0
@@ -148,6 +151,26 @@ def time_grid(yaw, roll) -> tuple[list, Expr]:
     return [h * k for k in range(1, GRID_POINTS + 1)], h
 
 
+def _shortest_period(yaw, roll) -> Expr:
+    """2 pi / (largest damped frequency kappa of the two factors) [s] (inf for two real pairs)."""
+    kappa = [ca.sqrt(ca.fmax(c - b**2 / 4, 0)) for b, c in (yaw, roll)]
+    return 2 * math.pi / ca.fmax(ca.fmax(kappa[0], kappa[1]), 1e-12)
+
+
+def search_grids(yaw, roll) -> list[tuple[list, Expr]]:
+    """The first search window split in two uniform grids [(times, step)]: `GRID_POINTS` over the first
+    `EARLY_PERIODS` periods of the fastest oscillation (at least 10 points a period, so the first and
+    largest swing of a lightly damped mode is not stepped over), then `GRID_POINTS` to the window's end."""
+    window, _ = time_grid(yaw, roll)
+    end = window[-1]
+    early = ca.fmin(EARLY_PERIODS * _shortest_period(yaw, roll), end)
+    h1, h2 = early / GRID_POINTS, (end - early) / GRID_POINTS
+    return [
+        ([h1 * k for k in range(1, GRID_POINTS + 1)], h1),
+        ([early + h2 * k for k in range(1, GRID_POINTS + 1)], h2),
+    ]
+
+
 def tail_time(outputs, margins, start) -> Expr:
     """T* >= start with S(T*) <= margin for every output (T3; capped at `TAIL_MAX_TIME`)."""
     needs = [(term, margin) for output, margin in zip(outputs, margins) for term in output.tail_terms()]
@@ -222,27 +245,42 @@ def global_peaks(outputs: list[StepOutput]) -> tuple[list[tuple[Expr, Expr]], Ex
         both search grids, in time order (for the 90 % crossing).
     """
     yaw, roll = outputs[0].yaw, outputs[0].roll
-    grid, h = time_grid(yaw, roll)
-    bases = [outputs[0].basis(t) for t in grid]
-    values = [[o.normalised(t, b)[0] for t, b in zip(grid, bases)] for o in outputs]
-    first = [best_on(grid, v, h) for v in values]
+    segments = search_grids(yaw, roll)
+    values = [[] for _ in outputs]  # per output, one list of values per segment
+
+    def search(grid):
+        bases = [outputs[0].basis(t) for t in grid]
+        for k, o in enumerate(outputs):
+            values[k].append([o.normalised(t, b)[0] for t, b in zip(grid, bases)])
+
+    for grid, _ in segments:
+        search(grid)
+    first = [_best(segments, v) for v in values]
     margins = [ca.fmax(best[1] - 1, PEAK_TOLERANCE) for best in first]
-    start = grid[-1]
+    start = segments[-1][0][-1]
     end = tail_time(outputs, margins, start)
     tail_h = (end - start) / TAIL_GRID_POINTS
-    tail = [start + tail_h * k for k in range(1, TAIL_GRID_POINTS + 1)]
-    tail_bases = [outputs[0].basis(t) for t in tail]
-    tail_values = [[o.normalised(t, b)[0] for t, b in zip(tail, tail_bases)] for o in outputs]
+    segments.append(([start + tail_h * k for k in range(1, TAIL_GRID_POINTS + 1)], tail_h))
+    search(segments[-1][0])
     proven = ca.SX(1)
     for output, margin in zip(outputs, margins):
         proven = ca.logic_and(proven, output.tail_bound(end) <= margin * (1 + 1e-9))
-    peaks = []
-    for output, best, v in zip(outputs, first, tail_values):
-        late = best_on(tail, v, tail_h)
-        better = late[1] > best[1]
-        chosen = tuple(ca.if_else(better, x, y) for x, y in zip(late, best))
-        peaks.append(refine_peak(output, chosen, proven))
-    return peaks, proven, (grid + tail, [a + b for a, b in zip(values, tail_values)])
+    peaks = [refine_peak(output, _best(segments, v), proven) for output, v in zip(outputs, values)]
+    times = [t for grid, _ in segments for t in grid]
+    return peaks, proven, (times, [[y for segment in v for y in segment] for v in values])
+
+
+def _best(segments, values) -> tuple[Expr, Expr, Expr]:
+    """(t, y, h) of the largest value over grid segments (each with its own step h)."""
+    best = None
+    for (grid, h), v in zip(segments, values):
+        found = best_on(grid, v, h)
+        if best is None:
+            best = found
+        else:
+            better = found[1] > best[1]
+            best = tuple(ca.if_else(better, x, y) for x, y in zip(found, best))
+    return best
 
 
 @memoised_by_identity

@@ -14,32 +14,52 @@ import casadi as ca
 import numpy as np
 
 from ..params import Design, Vehicle
-from .geometry import effective_roll_stiffness, roll_arm
-from .handling import camber_stiffness_front, camber_stiffness_rear, cornering_stiffness_front, cornering_stiffness_rear
+from .geometry import Expr, effective_roll_stiffness, roll_arm
+from .handling import (
+    camber_stiffness_front,
+    camber_stiffness_rear,
+    compliance_factor_front,
+    compliance_factor_rear,
+    cornering_stiffness_front,
+    cornering_stiffness_rear,
+)
 from .symbols import design_values, symbols, vehicle_values
 
 STATES = ("side_slip", "yaw_rate", "roll_angle", "roll_rate")
 OUTPUTS = ("yaw_rate", "lateral_acceleration", "roll_angle", "side_slip")
 
 
+def load_transfer_terms(v) -> tuple[Expr, Expr]:
+    """(e_f W_f + e_r W_r) / G and (l_f e_f W_f - l_r e_r W_r) / G: the load-transfer force of a car
+    linearised at a lateral acceleration (docs/transient.md L4; `linearisation.linearised_vehicle`), 0 for
+    the car linearised at a_y = 0 (every other vehicle)."""
+    if not hasattr(v, "load_transfer_force_front"):
+        return 0.0, 0.0
+    front = compliance_factor_front(v) * v.load_transfer_force_front / v.roll_gradient
+    rear = compliance_factor_rear(v) * v.load_transfer_force_rear / v.roll_gradient
+    return front + rear, v.cg_to_front_axle * front - v.cg_to_rear_axle * rear
+
+
 def roll_side_force_coefficient(v, d):
-    """Y_phi = a_f K_f + a_r K_r - g_f K_cf - g_r K_cr [N/rad] per tyre (6.32)."""
+    """Y_phi = a_f K_f + a_r K_r - g_f K_cf - g_r K_cr [N/rad] per tyre (6.32; + L4 at a lateral acceleration)."""
     return (
         d.roll_steer_front * cornering_stiffness_front(v)
         + d.roll_steer_rear * cornering_stiffness_rear(v)
         - d.camber_rate_front * camber_stiffness_front(v)
         - d.camber_rate_rear * camber_stiffness_rear(v)
+        + load_transfer_terms(v)[0]
     )
 
 
 def roll_yaw_moment_coefficient(v, d):
-    """N_phi = l_f a_f K_f - l_r a_r K_r - l_f g_f K_cf + l_r g_r K_cr [N m/rad] per tyre (6.33)."""
+    """N_phi = l_f a_f K_f - l_r a_r K_r - l_f g_f K_cf + l_r g_r K_cr [N m/rad] per tyre (6.33; + L4)."""
     lf, lr = v.cg_to_front_axle, v.cg_to_rear_axle
     return (
         lf * d.roll_steer_front * cornering_stiffness_front(v)
         - lr * d.roll_steer_rear * cornering_stiffness_rear(v)
         - lf * d.camber_rate_front * camber_stiffness_front(v)
         + lr * d.camber_rate_rear * camber_stiffness_rear(v)
+        + load_transfer_terms(v)[1]
     )
 
 

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import casadi as ca
 
-from . import cornering
+from . import cornering, transient_metrics
+from .linearisation import incremental_yaw_rate_gain, linearised
 from .metric import GRADIENT, Metric, _t
 
 ENTRIES: tuple[Metric, ...] = (
@@ -95,5 +96,29 @@ ENTRIES: tuple[Metric, ...] = (
         "",
         "(a*_r - a*_f)/(a*_r + a*_f): > 0 front saturates first (understeer)",
         lambda v, d, V, a, s: s.limit_balance,
+    ),
+)
+
+
+def _at_lateral_acceleration(metric: Metric) -> Metric:
+    """A 3-DOF metric of the model linearised about the steady state at a_y (docs/transient.md L1-L5)."""
+    return _t(
+        metric.name,
+        metric.unit,
+        metric.display,
+        f"{metric.description}, linearised at a_y",
+        lambda v, d, V, a, s: metric.expression(linearised(s), d, V, a),
+    )
+
+
+#: The transient metrics and the yaw-rate gain at a lateral acceleration: those of the linearisation.
+ENTRIES += (
+    *(_at_lateral_acceleration(m) for m in transient_metrics.ENTRIES if m.name != "reduced_roll_inertia"),
+    _t(
+        "yaw_rate_gain",
+        "1/s",
+        "1/s",
+        "steady yaw-rate gain r/delta, incremental at a_y: (1/V)/(d delta/d a_y)",
+        lambda v, d, V, a, s: incremental_yaw_rate_gain(s, V),
     ),
 )
