@@ -100,17 +100,18 @@ def _cmd_response(args: argparse.Namespace) -> int:
     from .report import json_safe, response_report
 
     vehicle, design = load(args.file)
-    speed, _ = operating_point(args.speed)
-    mode = modes(vehicle, design, speed)
-    metrics = transient_metrics(vehicle, design, speed)
+    speed, a_y = operating_point(args.speed, args.lateral_acceleration)
+    mode = modes(vehicle, design, speed, a_y)
+    metrics = transient_metrics(vehicle, design, speed, a_y)
     print(response_report(mode, metrics))
     if args.out is not None:
         from .plots import save_response_figures
 
         out = output_folder(args.out)
-        figures = save_response_figures(vehicle, design, speed, out)
+        figures = save_response_figures(vehicle, design, speed, out, a_y)
         data = {
             "speed": speed,
+            "lateral_acceleration": a_y,
             "metrics": json_safe(metrics),
             "two_dof_natural_frequency": mode.two_dof_natural_frequency,
             "two_dof_damping_ratio": mode.two_dof_damping_ratio,
@@ -252,7 +253,9 @@ def build_parser() -> argparse.ArgumentParser:
     se.set_defaults(run=_cmd_sensitivity)
 
     resp = commands.add_parser(
-        "response", parents=[debug, car], help="3-DOF transient response: modes, step steer, bandwidth, figures"
+        "response",
+        parents=[debug, car, steady],
+        help="3-DOF transient response: modes, step steer, bandwidth, figures (linearised at --lateral-acceleration)",
     )
     resp.add_argument("--out", help="directory for step/Bode/root-locus/modes PNGs and response.json")
     resp.set_defaults(run=_cmd_response)

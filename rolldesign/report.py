@@ -97,14 +97,18 @@ def json_safe(values: Mapping[str, float]) -> dict[str, float | None]:
 def response_report(modes, metrics: Mapping[str, float]) -> str:
     """The text `rolldesign response` prints: 3-DOF modes vs the equivalent 2-DOF, step and frequency metrics."""
     hz = lambda w: format_number(w / (2 * math.pi))  # noqa: E731
-    lines = [f"at V = {convert(modes.speed, 'm/s', 'km/h'):.4g} km/h (3-DOF lateral-yaw-roll model, section 8)"]
+    where = f"at V = {convert(modes.speed, 'm/s', 'km/h'):.4g} km/h"
+    if modes.lateral_acceleration:
+        a_y = convert(modes.lateral_acceleration, "m/s**2", "g")
+        where += f", linearised at a_y = {a_y:.3g} g (docs/transient.md L1-L5; equivalent 2-DOF at a_y = 0)"
+    lines = [f"{where} (3-DOF lateral-yaw-roll model, section 8)"]
     rows = [
         ("yaw (3-DOF)", hz(modes.yaw_natural_frequency), format_number(modes.yaw_damping_ratio)),
         ("yaw (equivalent 2-DOF)", hz(modes.two_dof_natural_frequency), format_number(modes.two_dof_damping_ratio)),
         ("roll (3-DOF)", hz(modes.roll_natural_frequency), format_number(modes.roll_damping_ratio)),
     ]
     lines.append(format_table(rows, ("mode", "natural frequency [Hz]", "damping ratio")))
-    if math.isfinite(modes.two_dof_natural_frequency):
+    if math.isfinite(modes.two_dof_natural_frequency) and not modes.lateral_acceleration:
         dw = modes.yaw_natural_frequency / modes.two_dof_natural_frequency - 1
         dz = modes.yaw_damping_ratio / modes.two_dof_damping_ratio - 1
         lines.append(

@@ -18,10 +18,9 @@ from ..errors import InputError, TransientError
 from ..model import geometry, handling
 from ..model.evaluation import evaluate
 from ..model.guards import operating_point
-from ..model.modes import factor_function
+from ..model.linearisation import mode_factors_at, state_space_at
 from ..model.registry import MODE_METRICS, RESPONSE_METRICS
-from ..model.symbols import design_values, vehicle_values
-from ..model.three_dof import StateSpace, state_space
+from ..model.three_dof import StateSpace
 from ..params import Design, Vehicle
 
 #: What `transient_metrics` reports.
@@ -49,6 +48,8 @@ class Modes:
     yaw_mode_participation: float
     two_dof_natural_frequency: float
     two_dof_damping_ratio: float
+    #: The lateral acceleration [m/s^2] the 3-DOF model is linearised at (docs/transient.md L1-L5).
+    lateral_acceleration: float = 0.0
 
     @property
     def stable(self) -> bool:
@@ -66,11 +67,17 @@ _READ = (
 )
 
 
-def _checked_values(vehicle: Vehicle, design: Design, speed: object) -> tuple[float, dict[str, float]]:
-    """`evaluate`'s transient metrics and flags at a speed, raising where they are not defined."""
-    speed, _ = operating_point(speed)
-    # the 3-DOF model is the linearisation at a_y = 0, where load-sensitive tyres are the linear ones
-    values = evaluate(vehicle.replace(tyre=None), design, speed, metrics=_READ)
+def _checked_values(
+    vehicle: Vehicle, design: Design, speed: object, lateral_acceleration: object = 0.0
+) -> tuple[float, float, dict[str, float]]:
+    """`evaluate`'s transient metrics and flags at a speed (and a lateral acceleration), raising where they
+    are not defined."""
+    speed, a_y = operating_point(speed, lateral_acceleration)
+    if vehicle.tyre is None or a_y == 0:
+        # at a_y = 0 (or with linear tyres) the linearisation is the linear model (docs/transient.md L1-L5)
+        values = evaluate(vehicle.replace(tyre=None), design, speed, metrics=_READ)
+    else:
+        values = evaluate(vehicle, design, speed, a_y, metrics=_READ)
     if not values["roll_inertia_consistent"]:
         raise TransientError(
             f"roll_inertia = {vehicle.roll_inertia:g} kg*m**2 is too small for this roll arm: "
@@ -83,20 +90,21 @@ def _checked_values(vehicle: Vehicle, design: Design, speed: object) -> tuple[fl
             f"{values['mode_residual']:.3g}); the yaw and roll modes are strongly mixed (roll damping ratio "
             "about 0.7 or above); no transient metric is reported"
         )
-    return speed, values
+    return speed, a_y, values
 
 
-def modes(vehicle: Vehicle, design: Design, speed: object) -> Modes:
-    """Yaw and roll modes at a speed (3-DOF) and the equivalent 2-DOF omega_n', zeta'.
+def modes(vehicle: Vehicle, design: Design, speed: object, lateral_acceleration: object = 0.0) -> Modes:
+    """Yaw and roll modes at a speed (3-DOF, linearised at ``lateral_acceleration``, docs/transient.md
+    L1-L5) and the equivalent 2-DOF omega_n', zeta' (at a_y = 0).
 
     Raises
     ------
     TransientError
         When the factorisation did not converge or the mass matrix is not positive definite.
     """
-    speed, values = _checked_values(vehicle, design, speed)
-    eig = np.linalg.eigvals(state_space(vehicle, design, speed).A)
-    by, cy, br, cr = np.asarray(factor_function()(vehicle_values(vehicle), design_values(design), speed)).ravel()
+    speed, a_y, values = _checked_values(vehicle, design, speed, lateral_acceleration)
+    eig = np.linalg.eigvals(state_space_at(vehicle, design, speed, a_y).A)
+    by, cy, br, cr = mode_factors_at(vehicle, design, speed, a_y)
     yaw, roll = np.roots([1.0, by, cy]), np.roots([1.0, br, cr])
     return Modes(
         speed,
@@ -111,18 +119,21 @@ def modes(vehicle: Vehicle, design: Design, speed: object) -> Modes:
         values["yaw_mode_participation"],
         values["natural_frequency"],  # NaN where P'^2 <= 0 (evaluate's oscillatory_yaw_mode)
         values["damping_ratio"],
+        a_y,
     )
 
 
-def transient_metrics(vehicle: Vehicle, design: Design, speed: object) -> dict[str, float]:
-    """The transient metrics at a speed (SI, names as in `METRICS`), checked.
+def transient_metrics(
+    vehicle: Vehicle, design: Design, speed: object, lateral_acceleration: object = 0.0
+) -> dict[str, float]:
+    """The transient metrics at a speed and lateral acceleration (SI, names as in `METRICS`), checked.
 
     Raises
     ------
     TransientError
         As `modes`, and when the car has no stable steady state (max_real_eigenvalue >= 0).
     """
-    speed, values = _checked_values(vehicle, design, speed)
+    speed, _, values = _checked_values(vehicle, design, speed, lateral_acceleration)
     if not values["directionally_stable"]:
         raise TransientError(
             f"at V = {speed:g} m/s the car is unstable (largest real eigenvalue "
@@ -187,15 +198,17 @@ class Response:
     stable: bool
 
 
-def _system(vehicle, design, speed, model: str) -> StateSpace:
+def _system(vehicle, design, speed, model: str, lateral_acceleration: float = 0.0) -> StateSpace:
     if model == "3dof":
-        return state_space(vehicle, design, speed)
+        return state_space_at(vehicle, design, speed, lateral_acceleration)
     if model == "2dof":
         return equivalent_two_dof(vehicle, design, speed)
     raise InputError(f"model = {model!r}: expected '3dof' or '2dof'")
 
 
-def step_response(vehicle: Vehicle, design: Design, speed: object, times, model: str = "3dof") -> Response:
+def step_response(
+    vehicle: Vehicle, design: Design, speed: object, times, model: str = "3dof", lateral_acceleration: object = 0.0
+) -> Response:
     """Exact response to a unit step of road-wheel steer at t = 0 (matrix exponential, no integrator).
 
     Parameters
@@ -204,6 +217,9 @@ def step_response(vehicle: Vehicle, design: Design, speed: object, times, model:
         Times [s] (any order, >= 0).
     model
         "3dof" (section 8) or "2dof" (the equivalent 2-DOF model of section 7).
+    lateral_acceleration
+        The 3-DOF model is linearised about the steady state there (load-sensitive tyres, L1-L5); the
+        response is the increment about it, per rad of steer increment.
 
     Returns
     -------
@@ -211,8 +227,8 @@ def step_response(vehicle: Vehicle, design: Design, speed: object, times, model:
         ``outputs[name][k]`` at ``times[k]``, per rad of steer (yaw rate 1/s, lateral acceleration
         m/s^2, roll angle and side slip rad/rad); ``steady`` the final values (-C A^-1 B + D).
     """
-    speed, _ = operating_point(speed)
-    ss = _system(vehicle, design, speed, model)
+    speed, a_y = operating_point(speed, lateral_acceleration)
+    ss = _system(vehicle, design, speed, model, a_y)
     n = ss.A.shape[0]
     augmented = np.zeros((n + 1, n + 1))
     augmented[:n, :n], augmented[:n, n:] = ss.A, ss.B
@@ -222,7 +238,14 @@ def step_response(vehicle: Vehicle, design: Design, speed: object, times, model:
     return Response(times, {name: y[:, i] for i, name in enumerate(ss.outputs)}, ss.steady_state(), _stable(ss))
 
 
-def frequency_response(vehicle: Vehicle, design: Design, speed: object, frequencies, model: str = "3dof") -> Response:
+def frequency_response(
+    vehicle: Vehicle,
+    design: Design,
+    speed: object,
+    frequencies,
+    model: str = "3dof",
+    lateral_acceleration: object = 0.0,
+) -> Response:
     """Complex frequency response G(j 2 pi f) = C (j w I - A)^-1 B + D of every output per steer.
 
     Parameters
@@ -235,8 +258,8 @@ def frequency_response(vehicle: Vehicle, design: Design, speed: object, frequenc
     Response
         ``outputs[name]`` complex arrays; gain = abs, phase = np.angle (lag = -phase).
     """
-    speed, _ = operating_point(speed)
-    ss = _system(vehicle, design, speed, model)
+    speed, a_y = operating_point(speed, lateral_acceleration)
+    ss = _system(vehicle, design, speed, model, a_y)
     f = np.asarray(frequencies, dtype=float)
     eye = np.eye(ss.A.shape[0])
     g = np.array([(ss.C @ np.linalg.solve(2j * math.pi * x * eye - ss.A, ss.B) + ss.D).ravel() for x in f.ravel()])

@@ -36,6 +36,8 @@ import numpy as np
 from ..params import Design, Vehicle
 from .geometry import Expr, effective_roll_stiffness, roll_gradient
 from .guards import check_roll_stability
+from .modes import factor_function as linear_factor_function
+from .modes import mode_factors
 from .nonlinear import AXLES, SteadyState, axle_state
 from .symbols import design_values, symbols, tyre_symbols, vehicle_values
 from .three_dof import StateSpace, state_space, state_space_matrices
@@ -114,3 +116,27 @@ def state_space_at(vehicle: Vehicle, design: Design, speed: float, lateral_accel
     values = (vehicle_values(vehicle), design_values(design), speed, lateral_acceleration, vehicle.tyre.values())
     A, B, C, D = (np.array(m) for m in state_space_function()(*values))
     return StateSpace(A, B, C, D, speed)
+
+
+@lru_cache(maxsize=1)
+def factor_function() -> ca.Function:
+    """casadi.Function (vehicle, design, speed, lateral_acceleration, tyre) -> [b_y, c_y, b_r, c_r] of the
+    linearisation's yaw and roll factors (`modes.factorise`)."""
+    s = symbols()
+    t, t_vector = tyre_symbols()
+    f = mode_factors(linearised(SteadyState(s.vehicle, s.design, t, s.lateral_acceleration)), s.design, s.speed)
+    return ca.Function(
+        "rolldesign_linearised_mode_factors",
+        [s.vehicle_vector, s.design_vector, s.speed, s.lateral_acceleration, t_vector],
+        [ca.vertcat(*f.yaw, *f.roll)],
+    )
+
+
+def mode_factors_at(vehicle: Vehicle, design: Design, speed: float, lateral_acceleration: float) -> np.ndarray:
+    """[b_y, c_y, b_r, c_r] of the model linearised at a lateral acceleration (the linear model's without tyres)."""
+    if vehicle.tyre is None:
+        out = linear_factor_function()(vehicle_values(vehicle), design_values(design), speed)
+    else:
+        values = (vehicle_values(vehicle), design_values(design), speed, lateral_acceleration, vehicle.tyre.values())
+        out = factor_function()(*values)
+    return np.asarray(out).ravel()

@@ -166,10 +166,10 @@ class Problem:
                 )
                 label, lower = "positive-definite 3-DOF mass matrix: reduced roll inertia >= 1 % of I_phi", 0.01
             elif kind == "stable":
-                g.append(-metric("max_real_eigenvalue", i, lateral_acceleration=0.0))
+                g.append(-metric("max_real_eigenvalue", i))  # at the read's a_y (linearised there, L1-L5)
                 label, lower = "stable 3-DOF car: max real eigenvalue < 0", MIN_DECAY_RATE
             elif kind == "modes":
-                g.append(metric("yaw_mode_participation", i, lateral_acceleration=0.0))
+                g.append(metric("yaw_mode_participation", i))
                 lower = 0.5 + CROSSING_BAND
                 label = f"yaw and roll modes told apart: yaw participation share >= {lower:g} (no crossing)"
             else:

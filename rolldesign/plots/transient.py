@@ -22,8 +22,16 @@ DEG = math.pi / 180
 _MODELS = (("3dof", "3-DOF (with roll dynamics)", "-"), ("2dof", "equivalent 2-DOF (section 7)", "--"))
 
 
-def step_figure(vehicle: Vehicle, design: Design, speed: float, duration: float = 3.0):
-    """Yaw rate [deg/s per deg], lateral acceleration [g per deg], roll angle [deg per deg] after a step."""
+def _operating_point(speed: float, lateral_acceleration: float) -> str:
+    """Where a response figure was made: speed and the lateral acceleration the 3-DOF model is linearised at."""
+    if lateral_acceleration == 0:
+        return f"{kmh(speed)}, a_y = 0 (linearised about straight running)"
+    return f"{kmh(speed)}, 3-DOF linearised at a_y = {lateral_acceleration / G:.3g} g (2-DOF at a_y = 0)"
+
+
+def step_figure(vehicle: Vehicle, design: Design, speed: float, duration: float = 3.0, lateral_acceleration=0.0):
+    """Yaw rate [deg/s per deg], lateral acceleration [g per deg], roll angle [deg per deg] after a step
+    (increments about the steady state at ``lateral_acceleration`` [m/s^2])."""
     t = np.linspace(0.0, duration, 601)
     fig, axes = figure(3, 1, (7, 8.4), sharex=True)
     scales = (
@@ -32,7 +40,7 @@ def step_figure(vehicle: Vehicle, design: Design, speed: float, duration: float 
         ("roll_angle", 1.0, axis_label("roll angle", "deg per deg")),
     )
     for model, label, style in _MODELS:
-        r = transient.step_response(vehicle, design, speed, t, model)
+        r = transient.step_response(vehicle, design, speed, t, model, lateral_acceleration)
         for ax, (name, scale, ylabel) in zip(axes, scales):
             ax.plot(t, r.outputs[name] * scale, style, label=label)
             ax.set_ylabel(ylabel)
@@ -41,13 +49,13 @@ def step_figure(vehicle: Vehicle, design: Design, speed: float, duration: float 
     figure_legend(fig, axes[0])
     axes[-1].set_xlabel(axis_label("time", "s"))
     fig.suptitle(
-        f"Step steer (per deg road-wheel angle) at {kmh(speed)}, a_y = 0 (linearised about straight running): "
+        f"Step steer (per deg road-wheel angle) at {_operating_point(speed, lateral_acceleration)}: "
         "3-DOF vs equivalent 2-DOF"
     )
     return fig
 
 
-def bode_figure(vehicle: Vehicle, design: Design, speed: float):
+def bode_figure(vehicle: Vehicle, design: Design, speed: float, lateral_acceleration: float = 0.0):
     """Gain and phase of yaw rate, lateral acceleration and roll angle per steer over 0.05-10 Hz."""
     f = np.geomspace(0.05, 10.0, 400)
     fig, axes = figure(2, 3, (12, 6.4), sharex=True)
@@ -57,7 +65,7 @@ def bode_figure(vehicle: Vehicle, design: Design, speed: float):
         ("roll_angle", 1.0, "roll angle", "deg per deg"),
     )
     for model, label, style in _MODELS:
-        r = transient.frequency_response(vehicle, design, speed, f, model)
+        r = transient.frequency_response(vehicle, design, speed, f, model, lateral_acceleration)
         for col, (name, scale, quantity, unit) in enumerate(columns):
             g = r.outputs[name]
             axes[0, col].loglog(f, np.abs(g) * scale, style, label=label)
@@ -71,8 +79,7 @@ def bode_figure(vehicle: Vehicle, design: Design, speed: float):
             axes[row, col].grid(True, which="both", **GRID)
     figure_legend(fig, axes[0, 0])
     fig.suptitle(
-        f"Frequency response per steer at {kmh(speed)}, a_y = 0 (linearised about straight running): "
-        "3-DOF vs equivalent 2-DOF"
+        f"Frequency response per steer at {_operating_point(speed, lateral_acceleration)}: 3-DOF vs equivalent 2-DOF"
     )
     return fig
 
@@ -162,12 +169,15 @@ def modes_over_speed_figure(vehicle: Vehicle, design: Design, max_speed_kmh: flo
     return fig
 
 
-def save_response_figures(vehicle: Vehicle, design: Design, speed: float, out: Path) -> list[Path]:
-    """Write step.png, bode.png, root_locus.png, modes_over_speed.png into ``out``; return the paths."""
+def save_response_figures(
+    vehicle: Vehicle, design: Design, speed: float, out: Path, lateral_acceleration: float = 0.0
+) -> list[Path]:
+    """Write step.png, bode.png (at ``speed`` and ``lateral_acceleration``), root_locus.png and
+    modes_over_speed.png (a_y = 0) into ``out``; return the paths."""
     over_speed = modes_over_speed(vehicle, design)  # computed once for both figures
     figures = {
-        "step.png": step_figure(vehicle, design, speed),
-        "bode.png": bode_figure(vehicle, design, speed),
+        "step.png": step_figure(vehicle, design, speed, lateral_acceleration=lateral_acceleration),
+        "bode.png": bode_figure(vehicle, design, speed, lateral_acceleration),
         "root_locus.png": root_locus_figure(vehicle, design, over_speed=over_speed),
         "modes_over_speed.png": modes_over_speed_figure(vehicle, design, over_speed=over_speed),
     }
