@@ -18,6 +18,10 @@ class InputError(RolldesignError, ValueError):
     """A value, key or file that cannot describe a car, a design or a study."""
 
 
+class InputWarning(UserWarning):
+    """An input that rolldesign corrected (e.g. a cornering stiffness that disagrees with the tyre file)."""
+
+
 class RollInstabilityError(RolldesignError, ValueError):
     """The body is statically unstable in roll: K_phi - m_S g h_s <= 0 (theory section 2)."""
 
@@ -36,6 +40,23 @@ class LimitExceededError(RolldesignError, ValueError):
 
 class ConvergenceError(RolldesignError, RuntimeError):
     """A numerical solve of the nonlinear steady state did not converge (reported, never a silent NaN)."""
+
+
+class RolldesignWarning(UserWarning):
+    """Base class of every warning rolldesign issues: the input is accepted, but probably not what was meant.
+
+    The CLI prints each as one line on stderr (``--quiet`` silences them); a script can silence or
+    escalate them with the `warnings` module (``warnings.simplefilter("error", RolldesignWarning)``).
+    """
+
+
+class PlausibilityWarning(RolldesignWarning):
+    """A value outside the usual range of a road car, most often a unit slip (`rolldesign.plausibility`)."""
+
+
+class StudyWarning(RolldesignWarning):
+    """A study that is valid but probably not what was meant (a speed that is ignored, a baseline outside
+    its bounds)."""
 
 
 def suggest(name: object, valid: Iterable[str]) -> str:

@@ -11,6 +11,7 @@ from typing import Any, TypeVar
 
 from .errors import InputError, suggest
 from .params import Design, Tyre, TyreModel, Vehicle, checked_value, is_required
+from .plausibility import check_fields
 from .suspension import DERIVED, Suspension, suspension_from_table
 
 T = TypeVar("T", Vehicle, Design)
@@ -37,8 +38,20 @@ def build(cls: type[T], table: Any, where: str) -> T:
     check_keys(table, cls.field_names(), f"[{where}]")
     required = [f for f in cls.field_names() if f not in table and is_required(cls, f)]
     if required:
-        raise InputError(f"[{where}] is missing {required[0]!r} ({cls.field_info(required[0])['description']})")
+        count = "" if len(required) == 1 else f"{len(required)} keys: "
+        raise InputError(f"[{where}] is missing {count}{missing_keys(cls, required)}")
     return cls(**table)
+
+
+def missing_keys(cls: type, names: list[str]) -> str:
+    """``'mass' (total vehicle mass m), 'cg_height' (...)``: every missing key with its description."""
+    return ", ".join(f"{name!r} ({cls.field_info(name)['description']})" for name in names)
+
+
+def warn_implausible(obj: Vehicle | Design | Tyre, section: str, names: Iterable[str] | None = None) -> None:
+    """`rolldesign.plausibility` remarks on the fields ``names`` (default: all) of a car read from a file."""
+    names = obj.field_names() if names is None else names
+    check_fields({n: getattr(obj, n) for n in names}, {n: obj.field_info(n)["unit"] for n in names}, section)
 
 
 AXLES = ("front", "rear")
@@ -81,10 +94,14 @@ def build_tyres(table: Any, base: TyreModel | None = None) -> TyreModel:
         )
         missing = [name for name in names if name not in merged and is_required(Tyre, name)]
         if missing:
+            if len(missing) == 1:
+                description = Tyre.field_info(missing[0])["description"]
+                raise InputError(f"[tyre] is missing {missing[0]!r} for the {axle} axle ({description})")
             raise InputError(
-                f"[tyre] is missing {missing[0]!r} for the {axle} axle ({Tyre.field_info(missing[0])['description']})"
+                f"[tyre] is missing {len(missing)} keys for the {axle} axle: {missing_keys(Tyre, missing)}"
             )
         axles[axle] = Tyre(**merged)
+        warn_implausible(axles[axle], f"tyre.{axle}", [n for n in names if n in table or n in override])
     return TyreModel(**axles)
 
 
@@ -123,7 +140,9 @@ def read_toml(path: str | Path) -> dict[str, Any]:
     try:
         raw = path.read_bytes()
     except FileNotFoundError:
-        raise InputError(f"{path}: no such file") from None
+        resolved = path.resolve()
+        shown = "" if str(resolved) == str(path) else f" ({resolved})"
+        raise InputError(f"{path}: no such file{shown}") from None
     except IsADirectoryError:
         raise InputError(f"{path}: is a directory, expected a TOML file") from None
     except OSError as exc:
@@ -166,9 +185,12 @@ def car_parts(data: Mapping[str, Any], source: str) -> tuple[Vehicle, Design, Su
     try:
         suspension = suspension_from_table(data["suspension"]) if "suspension" in data else None
         vehicle = build(Vehicle, _vehicle_table(data["vehicle"], suspension), "vehicle")
+        warn_implausible(vehicle, f"{source}: vehicle")
         if "tyre" in data:
             vehicle = vehicle.replace(tyre=build_tyres(data["tyre"]))
-        return vehicle, build(Design, _design_table(data["design"], suspension, vehicle), "design"), suspension
+        design = build(Design, _design_table(data["design"], suspension, vehicle), "design")
+        warn_implausible(design, f"{source}: design")
+        return vehicle, design, suspension
     except InputError as exc:
         raise InputError(f"{source}: {exc}") from None
 
@@ -308,9 +330,13 @@ def car_and_suspension_of(
         raise InputError(f"{source}: car = {data['car']!r}: names a file that names this one (a loop of car = ...)")
     vehicle, design, suspension = car_and_suspension_of(car_data, str(car_path), car_path.parent, (*_within, resolved))
     try:
-        return (*_overridden_with_hardware(vehicle, design, suspension, data), suspension)
+        vehicle, design = _overridden_with_hardware(vehicle, design, suspension, data)
     except InputError as exc:
         raise InputError(f"{source}: {exc}") from None
+    for name, obj in (("vehicle", vehicle), ("design", design)):  # what this file sets (the car file warned)
+        if isinstance(data.get(name), Mapping):
+            warn_implausible(obj, f"{source}: {name}", [n for n in data[name] if n in obj.field_names()])
+    return vehicle, design, suspension
 
 
 def load(path: str | Path) -> tuple[Vehicle, Design]:
