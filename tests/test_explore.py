@@ -12,7 +12,7 @@ from conftest import DEFAULT_STUDY
 import rolldesign as rd
 from rolldesign.analysis.local_sensitivity import sensitivity
 from rolldesign.analysis.parameter_sweep import sweep
-from rolldesign.optimization import Objective, load_study
+from rolldesign.optimization import Constraint, Objective, load_study
 from rolldesign.optimization.pareto_front import pareto
 from rolldesign.vectorize import NumpyFunction
 
@@ -114,7 +114,9 @@ def test_sweep_rejects_unknown_parameters(sedan):
 
 
 def test_pareto_front_is_monotone_feasible_and_ends_at_the_single_optima():
-    study = load_study(DEFAULT)
+    study = load_study(DEFAULT)  # with the constraints of the former default study (steady state, 2-DOF)
+    kept = tuple(c for c in study.constraints if not c.metric.startswith("yaw_"))
+    study = study.replace(constraints=(*kept, Constraint("natural_frequency", min="1.1 Hz", speed="100 km/h")))
     first = Objective(metric="understeer_gradient", sense="maximize")
     second = Objective(metric="damping_ratio", sense="minimize", speed="100 km/h")
     front = pareto(study, first, second, points=7)

@@ -148,7 +148,7 @@ def test_resolving_with_new_numbers_reuses_the_built_solver():
     study = load_study(DEFAULT)
     optimize(study)
     builds = Problem.builds
-    for value in ("2.2 deg/g", "2.7 deg/g"):
+    for value in ("2.0 deg/g", "2.1 deg/g"):  # below the 12 % overshoot bound (about 2.2 deg/g)
         targets = (Target("understeer_gradient", value), *study.targets[1:])
         result = optimize(study.replace(targets=targets))
         assert result.success

@@ -58,7 +58,7 @@ def test_any_executor_is_accepted_and_gets_two_chunks_per_worker():
 def test_optimize_many_equals_one_at_a_time(pool):
     base = load_study(DEFAULT)
     studies = [
-        base.replace(targets=(Target("understeer_gradient", f"{u} deg/g"), *base.targets[1:])) for u in (2.0, 2.5, 3.0)
+        base.replace(targets=(Target("understeer_gradient", f"{u} deg/g"), *base.targets[1:])) for u in (1.8, 2.0, 2.2)
     ]
     one_by_one = [optimize(s) for s in studies]
     for results in (optimize_many(studies, executor=pool), optimize_many(studies, executor=RecordingExecutor())):

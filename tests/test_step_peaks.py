@@ -116,24 +116,22 @@ def test_the_default_study_improves_the_exact_model_response():
     V = 100 / 3.6
     before = rd.evaluate(study.vehicle, study.design, V)
     after = rd.evaluate(result.vehicle, result.design, V)
-    assert after["yaw_rate_overshoot"] <= before["yaw_rate_overshoot"] + 1e-9
-    assert after["yaw_damping_ratio"] > before["yaw_damping_ratio"]
+    assert after["yaw_rate_overshoot"] < before["yaw_rate_overshoot"]  # 12.4 % -> 12 %
+    assert after["yaw_damping_ratio"] >= 0.663 - 1e-6  # held (today 0.66302)
     gradient = [rd.evaluate(c.vehicle, c.design, V)["understeer_gradient"] for c in (study, result)]
-    assert abs(gradient[1] - 2.5 * math.pi / 180 / 9.80665) < abs(gradient[0] - 2.5 * math.pi / 180 / 9.80665)
+    assert gradient[1] == pytest.approx(2.2 * math.pi / 180 / 9.80665, rel=1e-3) and gradient[0] < gradient[1]
     assert result.proxy_watch == ()  # it reads no equivalent 2-DOF metric
 
 
-def test_a_study_of_the_equivalent_two_dof_damping_is_watched_and_warned(tmp_path):
-    # the old default study: zeta' = 0.8 of the equivalent 2-DOF model; the exact model moves the other way
-    text = DEFAULT_STUDY.read_text().replace('car = "sedan.toml"', f'car = "{(DEFAULT_STUDY.parent / "sedan.toml")}"')
-    text = text.replace('metric = "yaw_damping_ratio"', 'metric = "damping_ratio"').replace(
-        "value = 0.7", "value = 0.8"
+def test_a_study_of_the_equivalent_two_dof_damping_is_watched_and_warned():
+    # the former default study: zeta' = 0.8 of the equivalent 2-DOF model; the exact model moves the other way
+    default = rd.load_study(DEFAULT_STUDY)
+    kept = tuple(c for c in default.constraints if c.metric in ("roll_gradient",) or c.metric.startswith("inner"))
+    study = default.replace(
+        targets=(rd.Target("understeer_gradient", "2.5 deg/g"), rd.Target("damping_ratio", 0.8, speed="100 km/h")),
+        constraints=(*kept, rd.Constraint("natural_frequency", min="1.1 Hz", speed="100 km/h")),
     )
-    text = text.replace('metric = "yaw_natural_frequency"', 'metric = "natural_frequency"')
-    before, after = text.index("[[constraint]]"), text.index("[[constraint]]", text.index("[[constraint]]") + 1)
-    path = tmp_path / "proxy.toml"
-    path.write_text(text[:before] + text[after:])  # without the overshoot constraint
-    result = rd.optimize(rd.load_study(path))
+    result = rd.optimize(study)
     assert result.success
     (watch,) = result.proxy_watch
     assert watch.speed == pytest.approx(100 / 3.6)
