@@ -11,8 +11,8 @@ from conftest import SEDAN, SEDAN_TYRES
 
 import rolldesign as rd
 from rolldesign.analysis import transient
+from rolldesign.analysis.transient import state_space_at
 from rolldesign.cli import main
-from rolldesign.model.linearisation import state_space_at
 
 V = 100 / 3.6
 TRANSIENT = (

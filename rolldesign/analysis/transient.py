@@ -15,12 +15,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError, TransientError
-from ..model import geometry, handling
+from ..model import geometry, handling, linearisation
+from ..model.compiled import tyre_kind, tyre_values
 from ..model.evaluation import evaluate
-from ..model.guards import operating_point
-from ..model.linearisation import mode_factors_at, state_space_at
+from ..model.geometry import effective_roll_stiffness
+from ..model.guards import check_roll_stability, operating_point
+from ..model.modes import factor_function
 from ..model.registry import MODE_METRICS, RESPONSE_METRICS
-from ..model.three_dof import StateSpace
+from ..model.symbols import design_values, vehicle_values
+from ..model.three_dof import StateSpace, state_space
 from ..params import Design, Vehicle
 
 #: What `transient_metrics` reports.
@@ -91,6 +94,41 @@ def _checked_values(
             "about 0.7 or above); no transient metric is reported"
         )
     return speed, a_y, values
+
+
+def state_space_at(vehicle: Vehicle, design: Design, speed: float, lateral_acceleration: float) -> StateSpace:
+    """The numeric 3-DOF state space linearised at a lateral acceleration [m/s^2] (docs/transient.md L1-L4).
+
+    A car with linear tyres (or at a_y = 0) has the linear model.
+    """
+    if vehicle.tyre is None or lateral_acceleration == 0:
+        return (
+            state_space(vehicle.replace(tyre=None), design, speed)
+            if vehicle.tyre is None
+            else _linear(vehicle, design, speed)
+        )
+    check_roll_stability(effective_roll_stiffness(vehicle, design))
+    function = linearisation.state_space_function(tyre_kind(vehicle))
+    values = (vehicle_values(vehicle), design_values(design), speed, lateral_acceleration, tyre_values(vehicle))
+    A, B, C, D = (np.array(m) for m in function(*values))
+    return StateSpace(A, B, C, D, speed)
+
+
+def _linear(vehicle: Vehicle, design: Design, speed: float) -> StateSpace:
+    """The linearisation at a_y = 0 of a car with nonlinear tyres (its linear car)."""
+    function = linearisation.state_space_function(tyre_kind(vehicle))
+    values = (vehicle_values(vehicle), design_values(design), speed, 0.0, tyre_values(vehicle))
+    A, B, C, D = (np.array(m) for m in function(*values))
+    return StateSpace(A, B, C, D, speed)
+
+
+def mode_factors_at(vehicle: Vehicle, design: Design, speed: float, lateral_acceleration: float) -> np.ndarray:
+    """[b_y, c_y, b_r, c_r] of the model linearised at a lateral acceleration (linear tyres: the linear model)."""
+    if vehicle.tyre is None:
+        return np.asarray(factor_function()(vehicle_values(vehicle), design_values(design), speed)).ravel()
+    function = linearisation.factor_function(tyre_kind(vehicle))
+    values = (vehicle_values(vehicle), design_values(design), speed, lateral_acceleration, tyre_values(vehicle))
+    return np.asarray(function(*values)).ravel()
 
 
 def modes(vehicle: Vehicle, design: Design, speed: object, lateral_acceleration: object = 0.0) -> Modes:

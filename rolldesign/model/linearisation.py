@@ -31,16 +31,13 @@ from functools import lru_cache
 from types import SimpleNamespace
 
 import casadi as ca
-import numpy as np
 
-from ..params import Design, Vehicle
-from .geometry import Expr, effective_roll_stiffness, roll_gradient
-from .guards import check_roll_stability
-from .modes import factor_function as linear_factor_function
+from ..params import Vehicle
+from .geometry import Expr, roll_gradient
 from .modes import mode_factors
-from .nonlinear import AXLES, SteadyState, axle_state
-from .symbols import design_values, symbols, tyre_symbols, vehicle_values
-from .three_dof import StateSpace, state_space, state_space_matrices
+from .nonlinear import AXLES, SteadyState, axle_state, linear_car
+from .symbols import MAGIC_FORMULA_KINDS, symbols, tyre_inputs
+from .three_dof import state_space_matrices
 
 
 def local_stiffnesses(steady: SteadyState, axle: str) -> tuple[Expr, Expr, Expr]:
@@ -89,12 +86,20 @@ def incremental_yaw_rate_gain(steady: SteadyState, speed) -> Expr:
     return 1 / (speed * ca.jacobian(steady.steer_angle(speed), steady.a_y))
 
 
-@lru_cache(maxsize=1)
-def state_space_function() -> ca.Function:
-    """casadi.Function (vehicle, design, speed, lateral_acceleration, tyre) -> (A, B, C, D) of the linearisation."""
+def _model_symbols(kind: str):
+    """(symbols, tyres, tyre vector, vehicle) of a nonlinear tyre kind (Magic Formula: its linear car)."""
     s = symbols()
-    t, t_vector = tyre_symbols()
-    steady = SteadyState(s.vehicle, s.design, t, s.lateral_acceleration)
+    t, t_vector = tyre_inputs(kind)
+    vehicle = linear_car(s.vehicle, t) if kind in MAGIC_FORMULA_KINDS else s.vehicle
+    return s, t, t_vector, vehicle
+
+
+@lru_cache(maxsize=8)
+def state_space_function(kind: str = "load_sensitive") -> ca.Function:
+    """casadi.Function (vehicle, design, speed, lateral_acceleration, tyre) -> (A, B, C, D) of the
+    linearisation, for a nonlinear tyre kind."""
+    s, t, t_vector, vehicle = _model_symbols(kind)
+    steady = SteadyState(vehicle, s.design, t, s.lateral_acceleration)
     A, B, C, D = state_space_matrices(linearised(steady), s.design, s.speed)
     return ca.Function(
         "rolldesign_linearised_state_space",
@@ -105,38 +110,14 @@ def state_space_function() -> ca.Function:
     )
 
 
-def state_space_at(vehicle: Vehicle, design: Design, speed: float, lateral_acceleration: float) -> StateSpace:
-    """The numeric 3-DOF state space linearised at a lateral acceleration [m/s^2] (L1-L4).
-
-    A car without a ``[tyre]`` table has linear tyres: its linearisation is the linear model at any a_y.
-    """
-    if vehicle.tyre is None:
-        return state_space(vehicle, design, speed)
-    check_roll_stability(effective_roll_stiffness(vehicle, design))
-    values = (vehicle_values(vehicle), design_values(design), speed, lateral_acceleration, vehicle.tyre.values())
-    A, B, C, D = (np.array(m) for m in state_space_function()(*values))
-    return StateSpace(A, B, C, D, speed)
-
-
-@lru_cache(maxsize=1)
-def factor_function() -> ca.Function:
+@lru_cache(maxsize=8)
+def factor_function(kind: str = "load_sensitive") -> ca.Function:
     """casadi.Function (vehicle, design, speed, lateral_acceleration, tyre) -> [b_y, c_y, b_r, c_r] of the
-    linearisation's yaw and roll factors (`modes.factorise`)."""
-    s = symbols()
-    t, t_vector = tyre_symbols()
-    f = mode_factors(linearised(SteadyState(s.vehicle, s.design, t, s.lateral_acceleration)), s.design, s.speed)
+    linearisation's yaw and roll factors (`modes.factorise`), for a nonlinear tyre kind."""
+    s, t, t_vector, vehicle = _model_symbols(kind)
+    f = mode_factors(linearised(SteadyState(vehicle, s.design, t, s.lateral_acceleration)), s.design, s.speed)
     return ca.Function(
         "rolldesign_linearised_mode_factors",
         [s.vehicle_vector, s.design_vector, s.speed, s.lateral_acceleration, t_vector],
         [ca.vertcat(*f.yaw, *f.roll)],
     )
-
-
-def mode_factors_at(vehicle: Vehicle, design: Design, speed: float, lateral_acceleration: float) -> np.ndarray:
-    """[b_y, c_y, b_r, c_r] of the model linearised at a lateral acceleration (the linear model's without tyres)."""
-    if vehicle.tyre is None:
-        out = linear_factor_function()(vehicle_values(vehicle), design_values(design), speed)
-    else:
-        values = (vehicle_values(vehicle), design_values(design), speed, lateral_acceleration, vehicle.tyre.values())
-        out = factor_function()(*values)
-    return np.asarray(out).ravel()

@@ -11,6 +11,7 @@ from __future__ import annotations
 from contextlib import nullcontext
 from dataclasses import dataclass
 from functools import cached_property
+from types import SimpleNamespace
 from typing import ClassVar
 
 import casadi as ca
@@ -21,6 +22,7 @@ from ..model.modes import CROSSING_BAND
 from ..model.registry import MODE_METRICS, RESPONSE_METRICS
 from ..output import silenced_output
 from ..params import Design, Vehicle
+from ..suspension import AXLES, Suspension, is_hardware_variable, split_variable_name
 from .study import DERIVED_VARIABLES, VEHICLE_VARIABLES
 
 #: Guard: K_phi' >= ROLL_STABILITY_MARGIN * K_phi keeps the optimiser away from roll instability.
@@ -36,6 +38,8 @@ MIN_DECAY_RATE = 1e-2
 LABELLED_MODE_METRICS = {"yaw_natural_frequency", "yaw_damping_ratio", "roll_natural_frequency", "roll_damping_ratio"}
 #: Guard (load-sensitive tyres): lateral_acceleration_limit >= this * |a_y| at every read.
 LIMIT_MARGIN = 1.01
+#: Guard (hardpoint variables): N of (12.10) >= this * its value on the built car (theory section 12).
+LINKAGE_MARGIN = 0.05
 
 
 @dataclass(frozen=True)
@@ -48,6 +52,9 @@ class Structure:
     constraints: tuple[str, ...]
     objective_metric: str | None
     objective_sense: str
+    #: The car's hardware when the study varies some of it (its fixed quantities are constants of the
+    #: NLP, theory section 12); None otherwise, so that cars without hardware variables share solvers.
+    suspension: Suspension | None = None
 
     @property
     def guards(self) -> tuple[tuple[str, int | None], ...]:
@@ -59,7 +66,9 @@ class Structure:
         - ("inertia", None): a 3-DOF mode or response is read: a positive-definite mass matrix;
         - ("stable", i): read i is a step or frequency response, which needs a stable 3-DOF car;
         - ("modes", i): read i is a yaw/roll mode metric: the modes must not be near a crossing (M1);
-        - ("limit", i): load-sensitive tyres: read i's lateral acceleration must be below the limit.
+        - ("limit", i): load-sensitive tyres: read i's lateral acceleration must be below the limit;
+        - ("linkage", axle): hardpoints of that axle are variables: its instant centre stays clear of
+          the tyre contact point (theory 12.10).
         """
         reads = (*self.targets, *self.constraints, *([self.objective_metric] if self.objective_metric else []))
         guards: list[tuple[str, int | None]] = [("roll", None)]
@@ -68,8 +77,14 @@ class Structure:
             guards.append(("inertia", None))
         guards += [("stable", i) for i, name in enumerate(reads) if name in RESPONSE_METRICS]
         guards += [("modes", i) for i, name in enumerate(reads) if name in LABELLED_MODE_METRICS]
-        if self.kind == "load_sensitive":
+        if self.kind != "linear":
             guards += [("limit", i) for i in range(len(reads))]
+        if self.suspension is not None:
+            moved = {split_variable_name(name) for name in self.variables if is_hardware_variable(name)}
+            for axle, hardware in self.suspension.axles().items():
+                points = {quantity for moved_axle, quantity in moved if moved_axle == axle} & set(hardware.quantities())
+                if hasattr(hardware.geometry, "denominator") and any(q.endswith(("_y", "_z")) for q in points):
+                    guards.append(("linkage", AXLES.index(axle)))
         return tuple(guards)
 
 
@@ -172,6 +187,11 @@ class Problem:
                 g.append(metric("yaw_mode_participation", i))
                 lower = 0.5 + CROSSING_BAND
                 label = f"yaw and roll modes told apart: yaw participation share >= {lower:g} (no crossing)"
+            elif kind == "linkage":
+                axle = AXLES[i]
+                changes = {q: v for (a, q), v in self._hardware.items() if a == axle}
+                g.append(self.structure.suspension.axles()[axle].linkage_margin(self._tracks[axle], changes))
+                label, lower = f"{axle} instant centre clear of the contact point (12.10)", LINKAGE_MARGIN
             else:
                 a_y = ca.fabs(P["lateral_acceleration"][i])
                 g.append(metric("lateral_acceleration_limit", i) - LIMIT_MARGIN * a_y)
@@ -192,6 +212,13 @@ class Problem:
         design_names = Design.field_names()
         design = {name: P["baseline"][i] for i, name in enumerate(design_names)}
         design.update({name: value[name] for name in names if name in design})
+        hardware = {name: value[name] for name in names if is_hardware_variable(name)}
+        vehicle_names = Vehicle.field_names()
+        self._tracks = {axle: P["vehicle"][vehicle_names.index(f"track_{axle}")] for axle in AXLES}
+        self._hardware = {split_variable_name(name): x for name, x in hardware.items()}
+        if hardware:  # the roll parameters the varied hardware implies (12.1-12.11), in SX
+            tracks = SimpleNamespace(**{f"track_{axle}": track for axle, track in self._tracks.items()})
+            design.update(self.structure.suspension.design_fields(tracks, hardware))
         if set(names) & set(DERIVED_VARIABLES):
             front, rear = design["roll_stiffness_front"], design["roll_stiffness_rear"]
             total = value.get("roll_stiffness_total", front + rear)
