@@ -153,7 +153,9 @@ def test_evaluate_table_labels_local_and_linear_values_with_tyres(capsys):
     rows = {line.split()[0]: line for line in capsys.readouterr().out.splitlines() if line.strip()}
     label = lambda name: rows[name].split()[3]  # noqa: E731  (name, value, unit, read at, ...)
     assert label("understeer_gradient") == "a_y" and label("steer_angle") == "a_y"
-    assert label("characteristic_speed") == "linear" and label("yaw_rate_gain") == "linear"
+    assert label("characteristic_speed") == "linear"
+    # issue 13: the yaw-rate gain and the 3-DOF response are those of the model linearised at a_y
+    assert label("yaw_rate_gain") == "a_y" and rows["yaw_damping_ratio"].split()[2] == "a_y"
     assert rows["damping_ratio"].split()[2] == "linear"  # no display unit: the label is the third column
     assert label("lateral_acceleration_limit") == "limit"
     assert rows["steady_state_exists"].split()[1] == "1" and rows["wheel_lift_front"].split()[1] == "0"
