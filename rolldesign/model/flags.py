@@ -132,9 +132,14 @@ def _blank(raw: dict[str, Any], names, keep) -> None:
     """Set the metrics ``names`` in ``raw`` to NaN where ``keep`` is False (floats or arrays)."""
     if np.all(keep):
         return
+    drop = ~np.asarray(keep)
     for name in names:
         if name in raw:
-            raw[name] = np.where(keep, raw[name], math.nan)
+            value = raw[name]
+            if isinstance(value, np.ndarray) and value.shape == drop.shape and value.flags.writeable:
+                value[drop] = math.nan  # in place: a bulk result's own rows (issue 17: e.g. a Workspace's)
+            else:
+                raw[name] = np.where(keep, value, math.nan)
 
 
 def _transient_flags(raw: dict[str, Any]) -> dict[str, Any]:

@@ -61,6 +61,7 @@ def pareto(
     second: str | Objective,
     points: int = 11,
     warm_start: bool = True,
+    jit: bool = False,
     progress: bool | None = None,
 ) -> ParetoFront:
     """The Pareto front of two metrics over the study's variables and constraints.
@@ -76,6 +77,8 @@ def pareto(
         Number of points on the front, including both ends.
     warm_start
         Start each point from the previous one (continuation along the front).
+    jit
+        Compile the NLP's functions once for all the front's solves (`optimize`'s ``jit``).
     progress
         A progress bar of the points (tqdm): True always, False never, None (default) where stderr
         is a terminal or in a notebook.
@@ -91,8 +94,8 @@ def pareto(
             raise InputError(f"pareto: unknown metric {objective.metric!r}")
     base = study.replace(targets=(), objective=_regularised(first))
     with progress_bar(points, "front", progress) as bar:
-        alone_first = optimize(base, progress=False)
-        alone_second = optimize(base.replace(objective=_regularised(second)), progress=False)
+        alone_first = optimize(base, progress=False, jit=jit)
+        alone_second = optimize(base.replace(objective=_regularised(second)), progress=False, jit=jit)
         bar.update(2)
         for end, name in ((alone_first, first.metric), (alone_second, second.metric)):
             if not end.success:
@@ -109,6 +112,7 @@ def pareto(
                 base.replace(constraints=(*study.constraints, epsilon)),
                 initial=previous if warm_start else None,
                 progress=False,
+                jit=jit,
             )
             results.append(result)
             bar.update(1)
