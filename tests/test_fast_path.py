@@ -26,7 +26,9 @@ def test_the_default_is_sqp_and_independent_of_what_was_solved_before():
     assert again.objective == first.objective and again.design == first.design  # bit for bit
     ipopt = optimize(study, method="ipopt")
     assert first.objective == pytest.approx(ipopt.objective, rel=1e-5)  # (IPOPT: within its tolerance)
-    assert first.objective <= ipopt.objective * (1 + 1e-9)  # on its active bounds, not within a tolerance
+    # the default study's active constraints are nonlinear 3-DOF responses (issue 13): both solvers stop
+    # within their tolerances of them, so SQP is no worse than IPOPT to 1e-6, not to the last digit
+    assert first.objective <= ipopt.objective * (1 + 1e-6)
 
 
 def test_the_recheck_evaluates_only_the_metrics_the_study_reads(monkeypatch):
