@@ -166,6 +166,8 @@ def _explained(name: str, r: dict, k=()) -> bool:
         return True
     if name == "yaw_rate_bandwidth" and flag("yaw_rate_bandwidth_in_range"):
         return True
+    if name in ("yaw_rate_peak_time", "yaw_rate_overshoot", "roll_angle_overshoot") and flag("step_peaks_proven"):
+        return True
     if name in (*MODE_METRICS, *RESPONSE_METRICS):
         return (
             flag("roll_inertia_consistent")
