@@ -10,7 +10,7 @@ import casadi as ca
 import control
 import numpy as np
 import pytest
-from conftest import random_cars
+from conftest import DEFAULT_STUDY, random_cars
 from hypothesis import HealthCheck, assume, given, settings
 
 import rolldesign as rd
@@ -72,7 +72,7 @@ def test_a_response_without_overshoot_has_zero_overshoot_and_an_infinite_peak_ti
 
 def _car_speeds():
     @given(random_cars())
-    @settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+    @settings(max_examples=8, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.filter_too_much])
     def collect(car):
         vehicle, design = car
         assume(rd.evaluate(vehicle, design, 20.0, metrics=["effective_roll_stiffness"])["roll_stable"] == 1.0)
@@ -107,3 +107,39 @@ def test_step_peaks_agree_with_python_control_on_random_cars(cars):
                     assert m[name] < step.PEAK_TOLERANCE
             compared += 1
     assert compared >= 6
+
+
+def test_the_default_study_improves_the_exact_model_response():
+    study = rd.load_study(DEFAULT_STUDY)
+    result = rd.optimize(study)
+    assert result.success
+    V = 100 / 3.6
+    before = rd.evaluate(study.vehicle, study.design, V)
+    after = rd.evaluate(result.vehicle, result.design, V)
+    assert after["yaw_rate_overshoot"] < before["yaw_rate_overshoot"]  # 12.4 % -> 12 %
+    assert after["yaw_damping_ratio"] >= 0.663 - 1e-6  # held (today 0.66302)
+    gradient = [rd.evaluate(c.vehicle, c.design, V)["understeer_gradient"] for c in (study, result)]
+    assert gradient[1] == pytest.approx(2.2 * math.pi / 180 / 9.80665, rel=1e-3) and gradient[0] < gradient[1]
+    assert result.proxy_watch == ()  # it reads no equivalent 2-DOF metric
+
+
+def test_a_study_of_the_equivalent_two_dof_damping_is_watched_and_warned():
+    # the former default study: zeta' = 0.8 of the equivalent 2-DOF model; the exact model moves the other way
+    default = rd.load_study(DEFAULT_STUDY)
+    kept = tuple(c for c in default.constraints if c.metric in ("roll_gradient",) or c.metric.startswith("inner"))
+    study = default.replace(
+        targets=(rd.Target("understeer_gradient", "2.5 deg/g"), rd.Target("damping_ratio", 0.8, speed="100 km/h")),
+        constraints=(*kept, rd.Constraint("natural_frequency", min="1.1 Hz", speed="100 km/h")),
+    )
+    result = rd.optimize(study)
+    assert result.success
+    (watch,) = result.proxy_watch
+    assert watch.speed == pytest.approx(100 / 3.6)
+    assert watch.after["damping_ratio"] == pytest.approx(0.8, abs=1e-3)
+    assert watch.after["yaw_damping_ratio"] < watch.before["yaw_damping_ratio"]  # measured 0.663 -> 0.518
+    assert watch.after["yaw_rate_overshoot"] > watch.before["yaw_rate_overshoot"]
+    assert "the other way" in watch.warning and "\n" not in watch.warning
+    assert "Equivalent 2-DOF proxy vs exact 3-DOF model" in result.report() and watch.warning in result.report()
+    assert result.to_dict()["proxy_watch"][0]["after"]["yaw_damping_ratio"] == pytest.approx(
+        watch.after["yaw_damping_ratio"]
+    )

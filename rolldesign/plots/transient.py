@@ -22,8 +22,16 @@ DEG = math.pi / 180
 _MODELS = (("3dof", "3-DOF (with roll dynamics)", "-"), ("2dof", "equivalent 2-DOF (section 7)", "--"))
 
 
-def step_figure(vehicle: Vehicle, design: Design, speed: float, duration: float = 3.0):
-    """Yaw rate [deg/s per deg], lateral acceleration [g per deg], roll angle [deg per deg] after a step."""
+def _operating_point(speed: float, lateral_acceleration: float) -> str:
+    """Where a response figure was made: speed and the lateral acceleration the 3-DOF model is linearised at."""
+    if lateral_acceleration == 0:
+        return f"{kmh(speed)}, a_y = 0 (linearised about straight running)"
+    return f"{kmh(speed)}, 3-DOF linearised at a_y = {lateral_acceleration / G:.3g} g (2-DOF at a_y = 0)"
+
+
+def step_figure(vehicle: Vehicle, design: Design, speed: float, duration: float = 3.0, lateral_acceleration=0.0):
+    """Yaw rate [deg/s per deg], lateral acceleration [g per deg], roll angle [deg per deg] after a step
+    (increments about the steady state at ``lateral_acceleration`` [m/s^2])."""
     t = np.linspace(0.0, duration, 601)
     fig, axes = figure(3, 1, (7, 8.4), sharex=True)
     scales = (
@@ -32,7 +40,7 @@ def step_figure(vehicle: Vehicle, design: Design, speed: float, duration: float 
         ("roll_angle", 1.0, axis_label("roll angle", "deg per deg")),
     )
     for model, label, style in _MODELS:
-        r = transient.step_response(vehicle, design, speed, t, model)
+        r = transient.step_response(vehicle, design, speed, t, model, lateral_acceleration)
         for ax, (name, scale, ylabel) in zip(axes, scales):
             ax.plot(t, r.outputs[name] * scale, style, label=label)
             ax.set_ylabel(ylabel)
@@ -40,11 +48,14 @@ def step_figure(vehicle: Vehicle, design: Design, speed: float, duration: float 
         ax.grid(True, **GRID)
     figure_legend(fig, axes[0])
     axes[-1].set_xlabel(axis_label("time", "s"))
-    fig.suptitle(f"Step steer (per deg road-wheel angle) at {kmh(speed)}: 3-DOF vs equivalent 2-DOF")
+    fig.suptitle(
+        f"Step steer (per deg road-wheel angle) at {_operating_point(speed, lateral_acceleration)}: "
+        "3-DOF vs equivalent 2-DOF"
+    )
     return fig
 
 
-def bode_figure(vehicle: Vehicle, design: Design, speed: float):
+def bode_figure(vehicle: Vehicle, design: Design, speed: float, lateral_acceleration: float = 0.0):
     """Gain and phase of yaw rate, lateral acceleration and roll angle per steer over 0.05-10 Hz."""
     f = np.geomspace(0.05, 10.0, 400)
     fig, axes = figure(2, 3, (12, 6.4), sharex=True)
@@ -54,7 +65,7 @@ def bode_figure(vehicle: Vehicle, design: Design, speed: float):
         ("roll_angle", 1.0, "roll angle", "deg per deg"),
     )
     for model, label, style in _MODELS:
-        r = transient.frequency_response(vehicle, design, speed, f, model)
+        r = transient.frequency_response(vehicle, design, speed, f, model, lateral_acceleration)
         for col, (name, scale, quantity, unit) in enumerate(columns):
             g = r.outputs[name]
             axes[0, col].loglog(f, np.abs(g) * scale, style, label=label)
@@ -69,7 +80,9 @@ def bode_figure(vehicle: Vehicle, design: Design, speed: float):
         plain_log_ticks(axes[0, col].yaxis)  # gains as "6", "0.2", not "6x10^0"
         plain_log_ticks(axes[1, col].xaxis)
     figure_legend(fig, axes[0, 0])
-    fig.suptitle(f"Frequency response per steer at {kmh(speed)}: 3-DOF vs equivalent 2-DOF")
+    fig.suptitle(
+        f"Frequency response per steer at {_operating_point(speed, lateral_acceleration)}: 3-DOF vs equivalent 2-DOF"
+    )
     return fig
 
 
@@ -102,7 +115,7 @@ def root_locus_figure(vehicle: Vehicle, design: Design, max_speed_kmh: float = 2
     for data, label, marker in ((locus.yaw, "3-DOF yaw", "o"), (locus.roll, "3-DOF roll", "s")):
         sc = ax.scatter(
             data.real.ravel(),
-            data.imag.ravel() / (2 * math.pi),
+            data.imag.ravel(),
             c=np.repeat(speeds_kmh, 2),
             s=12,
             marker=marker,
@@ -111,7 +124,7 @@ def root_locus_figure(vehicle: Vehicle, design: Design, max_speed_kmh: float = 2
         )
     ax.scatter(
         locus.two_dof.real.ravel(),
-        locus.two_dof.imag.ravel() / (2 * math.pi),
+        locus.two_dof.imag.ravel(),
         c="none",
         s=14,
         edgecolors="red",
@@ -121,7 +134,8 @@ def root_locus_figure(vehicle: Vehicle, design: Design, max_speed_kmh: float = 2
     fig.colorbar(sc, ax=ax, label=axis_label("speed", "km/h"))
     ax.axvline(0.0, color="k", lw=0.8)
     ax.set_xlabel(axis_label("real part", "1/s"))
-    ax.set_ylabel(axis_label("imaginary part", "Hz"))
+    ax.set_ylabel(axis_label("imaginary part", "rad/s"))
+    ax.set_aspect("equal", adjustable="datalim")  # one unit on both axes: damping angles are true
     title = f"Root locus, 5-{max_speed_kmh:.0f} km/h: 3-DOF modes vs equivalent 2-DOF"
     if skipped:
         title += f" ({len(skipped)} speeds without converged modes left out)"
@@ -157,12 +171,15 @@ def modes_over_speed_figure(vehicle: Vehicle, design: Design, max_speed_kmh: flo
     return fig
 
 
-def save_response_figures(vehicle: Vehicle, design: Design, speed: float, out: Path) -> list[Path]:
-    """Write step.png, bode.png, root_locus.png, modes_over_speed.png into ``out``; return the paths."""
+def save_response_figures(
+    vehicle: Vehicle, design: Design, speed: float, out: Path, lateral_acceleration: float = 0.0
+) -> list[Path]:
+    """Write step.png, bode.png (at ``speed`` and ``lateral_acceleration``), root_locus.png and
+    modes_over_speed.png (a_y = 0) into ``out``; return the paths."""
     over_speed = modes_over_speed(vehicle, design)  # computed once for both figures
     figures = {
-        "step.png": step_figure(vehicle, design, speed),
-        "bode.png": bode_figure(vehicle, design, speed),
+        "step.png": step_figure(vehicle, design, speed, lateral_acceleration=lateral_acceleration),
+        "bode.png": bode_figure(vehicle, design, speed, lateral_acceleration),
         "root_locus.png": root_locus_figure(vehicle, design, over_speed=over_speed),
         "modes_over_speed.png": modes_over_speed_figure(vehicle, design, over_speed=over_speed),
     }
