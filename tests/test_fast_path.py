@@ -7,7 +7,7 @@ from __future__ import annotations
 import pickle
 
 import pytest
-from conftest import DEFAULT_STUDY
+from conftest import DEFAULT_STUDY, STUDIES
 
 import rolldesign as rd
 from rolldesign import native
@@ -46,7 +46,9 @@ def test_the_recheck_evaluates_only_the_metrics_the_study_reads(monkeypatch):
     reevaluation.evaluated.cache_clear()
     result = optimize(study)
     reads = reevaluation.read_metrics(study)
-    assert set(reads) == {"understeer_gradient", "damping_ratio", "roll_gradient", "natural_frequency"} | {
+    # the default study reads the exact 3-DOF response (issue 13), not the equivalent 2-DOF proxy
+    assert set(reads) == {"understeer_gradient", "yaw_damping_ratio", "yaw_rate_overshoot", "roll_gradient"} | {
+        "yaw_natural_frequency",
         "inner_wheel_load_front",
         "inner_wheel_load_rear",
     }
@@ -65,7 +67,8 @@ def test_jit_gives_the_uncompiled_optimum(monkeypatch):
     if native.compiler() is None:
         pytest.skip("no C compiler (cc / $CC) on this machine")
     monkeypatch.setattr(problem_module, "_PROBLEMS", {})
-    study = load_study(DEFAULT_STUDY)
+    # a steady-state study (the default study now reads the 3-DOF response, whose jit build takes minutes)
+    study = load_study(STUDIES / "understeer_and_damping.toml")
     plain, compiled = optimize(study), optimize(study, jit=True)
     problem = problem_module.problem_for(structure_of(study))
     assert problem.jit_sqp_solver is not None  # it was built and used
