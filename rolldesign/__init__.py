@@ -22,6 +22,8 @@ from .errors import (
 _LAZY = {
     **dict.fromkeys(("HandlingDiagram", "handling_diagram"), ".diagram"),
     "load": ".files",
+    "save": ".carfile",
+    "PointMass": ".payload",
     **dict.fromkeys(("FLAGS", "METRICS", "TYRE_METRICS", "StateSpace", "evaluate", "state_space"), ".model"),
     **dict.fromkeys(
         ("Constraint", "Objective", "Result", "Study", "Target", "Variable", "load_study", "optimize", "optimize_many"),
@@ -32,11 +34,13 @@ _LAZY = {
 }
 
 if TYPE_CHECKING:
+    from .carfile import save
     from .diagram import HandlingDiagram, handling_diagram
     from .files import load
     from .model import FLAGS, METRICS, TYRE_METRICS, StateSpace, evaluate, state_space
     from .optimize import Constraint, Objective, Result, Study, Target, Variable, load_study, optimize, optimize_many
     from .params import Design, Tyre, TyreModel, Vehicle
+    from .payload import PointMass
     from .transient import frequency_response, modes, step_response, transient_metrics
 
 
@@ -65,6 +69,7 @@ __all__ = [
     "InputError",
     "LimitExceededError",
     "Objective",
+    "PointMass",
     "Result",
     "RollInstabilityError",
     "RolldesignError",
@@ -84,6 +89,7 @@ __all__ = [
     "modes",
     "optimize",
     "optimize_many",
+    "save",
     "state_space",
     "step_response",
     "transient_metrics",
