@@ -25,6 +25,7 @@ _LAZY = {
     **dict.fromkeys(("HandlingDiagram", "handling_diagram"), ".analysis.diagram"),
     "load": ".files",
     "save": ".carfile",
+    **dict.fromkeys(("Check", "check"), ".optimization.requirements"),
     "PointMass": ".payload",
     **dict.fromkeys(("FLAGS", "METRICS", "TYRE_METRICS", "StateSpace", "evaluate", "state_space"), ".model"),
     **dict.fromkeys(
@@ -58,6 +59,7 @@ if TYPE_CHECKING:
         optimize_many,
     )
     from .optimization.pareto_front import ParetoFront, pareto
+    from .optimization.requirements import Check, check
     from .params import Design, Tyre, TyreModel, Vehicle
     from .payload import PointMass
 
@@ -80,6 +82,7 @@ __all__ = [
     "FLAGS",
     "METRICS",
     "TYRE_METRICS",
+    "Check",
     "Constraint",
     "ConvergenceError",
     "Design",
@@ -102,6 +105,7 @@ __all__ = [
     "TyreModel",
     "Variable",
     "Vehicle",
+    "check",
     "evaluate",
     "frequency_response",
     "handling_diagram",

@@ -1,8 +1,8 @@
 """The ``rolldesign`` command line.
 
 Exit status: 0 success; 1 a study not solved (infeasible or IPOPT not converged: the report is still
-printed) or an internal error; 2 bad input; 130 interrupted (Ctrl-C). Every error is one line on
-stderr, never a traceback, unless ``--debug`` is given (``rolldesign --debug evaluate ...``).
+printed), a requirement that fails ``check``, or an internal error; 2 bad input; 130 interrupted
+(Ctrl-C). Every error is one line on stderr, never a traceback, unless ``--debug`` is given (``rolldesign --debug evaluate ...``).
 """
 
 from __future__ import annotations
@@ -53,19 +53,33 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
         study, starts=args.starts, seed=args.seed, verbose=args.verbose, workers=args.workers, method=args.method
     )
     data = result.to_dict(timing=False)  # byte-identical output for the same study
+    written = []
     if folder is not None:
+        from .carfile import save
         from .optimization.figures import design_change_figure
 
-        write_json(folder / "result.json", data)
-        save_figure(design_change_figure(study, result), folder / "design_change.png", dpi=120)
+        written.append(write_json(folder / "result.json", data))
+        title = f"{study.name}: the study's car with the design optimize returned ({result.design_status})"
+        written.append(save(folder / "car.toml", result.vehicle, result.design, title=title))
+        written.append(save_figure(design_change_figure(study, result), folder / "design_change.png", dpi=120))
+    if args.csv:
+        written.append(result.to_csv(args.csv))
     if args.json:
         print(json.dumps(data, indent=2, allow_nan=False))
     else:
         print(f"study: {path}")
         print(result.report())
-        if folder is not None:
-            print(f"\nwrote {folder / 'result.json'} and {folder / 'design_change.png'}")
+        if written:
+            print(f"\nwrote {', '.join(map(str, written))}")
     return 0 if result.success else 1
+
+
+def _cmd_check(args: argparse.Namespace) -> int:
+    from .optimization.requirements import check
+
+    result = check(args.study, args.design)
+    print(json.dumps(result.to_dict(), indent=2, allow_nan=False) if args.json else result.table())
+    return 0 if result.passed else 1
 
 
 DEFAULT_SENSITIVITY_METRICS = ("understeer_gradient", "damping_ratio", "natural_frequency", "roll_gradient")
@@ -225,7 +239,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     op.add_argument("study", nargs="?", help="study TOML file (default: the bundled passenger-car study)")
     op.add_argument("--json", action="store_true", help="print one JSON object (SI) instead of the report")
-    op.add_argument("--out", metavar="DIR", help="write result.json and figures to DIR")
+    op.add_argument("--out", metavar="DIR", help="write result.json, car.toml and design_change.png to DIR")
+    op.add_argument("--csv", metavar="FILE", help="write the targets, constraints and variables as CSV (SI)")
     op.add_argument("--verbose", action="store_true", help="show IPOPT's iteration log")
     op.add_argument("--starts", type=_whole_number(1), default=1, help="number of starting points (multi-start)")
     op.add_argument(
@@ -239,6 +254,14 @@ def build_parser() -> argparse.ArgumentParser:
         help="NLP solver: ipopt (default) or sqp (SQP first, IPOPT where it fails; faster on linear-tyre studies)",
     )
     op.set_defaults(run=_cmd_optimize)
+
+    ch = commands.add_parser(
+        "check", parents=[debug], help="check a design against a study's requirements in every load case"
+    )
+    ch.add_argument("study", help="study TOML file (its targets need a tolerance, default 5 %%)")
+    ch.add_argument("--design", metavar="FILE", help="car file with the design to check (default: the baseline)")
+    ch.add_argument("--json", action="store_true", help="print one JSON object (SI) instead of the table")
+    ch.set_defaults(run=_cmd_check)
 
     se = commands.add_parser(
         "sensitivity",

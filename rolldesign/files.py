@@ -15,7 +15,7 @@ from .params import Design, Tyre, TyreModel, Vehicle, checked_value, is_required
 T = TypeVar("T", Vehicle, Design)
 
 #: Top-level tables a rolldesign file may hold; a study adds its own to this set.
-KNOWN_TABLES = {"car", "vehicle", "design", "tyre", "variables", "target", "constraint", "objective"}
+KNOWN_TABLES = {"car", "vehicle", "design", "tyre", "variables", "case", "target", "constraint", "objective"}
 
 
 def check_keys(table: Mapping[str, Any], valid: Iterable[str], where: str) -> None:

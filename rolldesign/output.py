@@ -6,7 +6,7 @@ import json
 import os
 import sys
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
@@ -84,3 +84,43 @@ def save_figure(figure, path: str | Path, close: bool = True, **kwargs: Any) -> 
     if close:
         plt.close(figure)
     return write_atomic(path, buffer.getvalue())
+
+
+def write_csv(path: str | Path, header: Sequence[str], rows: Iterable[Sequence[Any]]) -> Path:
+    """A CSV file (header row, then one row per entry) written atomically.
+
+    Numbers are written with Python's shortest round-tripping repr (NaN and inf as empty cells);
+    ``None`` is an empty cell; everything else as its string.
+
+    Raises
+    ------
+    InputError
+        A path whose folder does not exist or that cannot be written (one line).
+    """
+    import csv
+    import io
+    import math
+
+    def cell(value: Any) -> str:
+        if value is None or (isinstance(value, float) and not math.isfinite(value)):
+            return ""
+        if isinstance(value, bool):
+            return "true" if value else "false"
+        if isinstance(value, float):
+            return repr(value)
+        return str(value)
+
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(header)
+    for row in rows:
+        writer.writerow([cell(value) for value in row])
+    path = Path(path)
+    if path.is_dir():
+        raise InputError(f"{path}: is a directory, expected a CSV file name")
+    try:
+        return write_atomic(path, buffer.getvalue())
+    except FileNotFoundError:
+        raise InputError(f"{path}: the folder {path.parent} does not exist") from None
+    except OSError as exc:
+        raise InputError(f"{path}: cannot write the file ({exc.strerror or exc})") from None

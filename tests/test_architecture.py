@@ -27,7 +27,7 @@ MAX_LINES = 400
 #: explicit rules below only; give it its layer here.
 LAYERS = (
     ("base", ("errors", "units", "interrupts", "output", "vectorize")),
-    ("inputs", ("params", "files")),
+    ("inputs", ("params", "files", "payload", "loadcase", "carfile")),
     ("equations", ("model.*",)),
     (
         "registry",
@@ -43,7 +43,7 @@ LAYERS = (
     ("display", ("report",)),
     ("analyses and optimiser", ("analysis", "analysis.*", "optimization", "optimization.*")),
     ("figures", ("plots", "plots.*")),
-    ("command line", ("cli", "__main__")),
+    ("command line", ("cli", "__main__", "testing")),
 )
 
 

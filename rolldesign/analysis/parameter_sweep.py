@@ -11,6 +11,7 @@ import math
 import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -20,6 +21,7 @@ from ..model.evaluation import evaluate
 from ..model.flags import FLAGS
 from ..model.guards import operating_point
 from ..model.registry import metric_info
+from ..output import write_csv
 from ..params import Design, Vehicle, car_field_info
 from ..units import to_si
 
@@ -39,6 +41,25 @@ class Sweep:
     roll_stable: np.ndarray
     speed: float
     lateral_acceleration: float
+
+    def to_csv(self, path) -> Path:
+        """Write the sweep as CSV (atomically), one row per grid point in C order: the swept values, the
+        operating point, every metric and ``roll_stable``, SI; the header names each column with its SI
+        unit (``roll_steer_rear [rad/rad]``). NaN (no value there) is an empty cell. Returns the path."""
+        grids = np.meshgrid(*self.axes.values(), indexing="ij")
+        header = [f"{name} [{car_field_info(name)['unit']}]" for name in self.axes]
+        header += ["speed [m/s]", "lateral_acceleration [m/s**2]"]
+        header += [f"{name} [{metric_info(name).unit or '1'}]" for name in self.metrics]
+        columns = [g.ravel() for g in grids]
+        columns += [np.ravel(np.broadcast_to(m, self.roll_stable.shape)) for m in self.metrics.values()]
+        stable = self.roll_stable.ravel()
+        n = len(self.axes)
+        rows = (
+            [*(float(c[i]) for c in columns[:n]), self.speed, self.lateral_acceleration,
+             *(float(c[i]) for c in columns[n:]), bool(stable[i])]
+            for i in range(stable.size)
+        )  # fmt: skip
+        return write_csv(path, [*header, "roll_stable"], rows)
 
 
 def _progress_bar(done: int, total: int) -> None:

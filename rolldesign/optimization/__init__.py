@@ -13,7 +13,8 @@
 
 from .result import ConstraintResult, Result, TargetResult
 from .solve import optimize, optimize_many
-from .study import Constraint, Objective, Study, Target, Variable, load_study
+from .study import Constraint, Objective, Study, Target, Variable
+from .study_file import load_study
 
 __all__ = [
     "Constraint",

@@ -3,8 +3,6 @@ violates them least in total (scaled), solved by `Problem.elastic_solver`."""
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from .encoding import Numbers
@@ -15,17 +13,10 @@ from .solvers import call_solver, snap
 def elastic_design(problem: Problem, numbers: Numbers, z0: np.ndarray) -> np.ndarray | None:
     """The design of least total (scaled) constraint violation; None if even that fails."""
     nc = problem.n_constraints
-    x0 = np.concatenate([z0, np.zeros(2 * nc)])
+    x0 = np.concatenate([problem.full_start(z0, numbers.p), np.zeros(2 * nc)])
+    lbx, ubx = problem.x_bounds(2 * nc)
     solver = problem.elastic_solver
-    out, _ = call_solver(
-        solver,
-        x0=x0,
-        p=numbers.p,
-        lbx=[0.0] * len(x0),
-        ubx=[1.0] * len(z0) + [math.inf] * 2 * nc,
-        lbg=numbers.lbg,
-        ubg=numbers.ubg,
-    )
+    out, _ = call_solver(solver, x0=x0, p=numbers.p, lbx=lbx, ubx=ubx, lbg=numbers.lbg, ubg=numbers.ubg)
     if not solver.stats()["success"]:
         return None
     z = np.asarray(out["x"]).ravel()[: len(z0)]

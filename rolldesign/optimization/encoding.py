@@ -16,16 +16,17 @@ import numpy as np
 from ..model.compiled import tyre_kind, tyre_values
 from ..model.symbols import design_values, vehicle_values
 from ..params import Design, Vehicle
+from .case_reads import case_index, case_of, objective_cases
 from .problem import Problem, Structure
 from .reevaluation import DEFAULT_SPEED, baseline_read
-from .study import OperatingPoint, Study, baseline_value
+from .study import VEHICLE_VARIABLES, OperatingPoint, Study, baseline_value
 
 if TYPE_CHECKING:
     from .result import Result
 
 
 def structure_of(study: Study) -> Structure:
-    """The solver-relevant structure of a study (two studies with equal structures share a solver)."""
+    """The solver-relevant structure of an `expanded` study (equal structures share a solver)."""
     return Structure(
         kind=tyre_kind(study.vehicle),
         variables=tuple(v.name for v in study.variables),
@@ -33,14 +34,21 @@ def structure_of(study: Study) -> Structure:
         constraints=tuple(c.metric for c in study.constraints),
         objective_metric=study.objective.metric,
         objective_sense=study.objective.sense,
+        cases=len(study.load_cases),
+        target_cases=tuple(case_index(study, t) for t in study.targets),
+        constraint_cases=tuple(case_index(study, c) for c in study.constraints),
+        objective_cases=objective_cases(study),
+        worst_case=study.objective.worst_case,
     )
 
 
-def reads(study: Study) -> list[tuple[str, OperatingPoint]]:
-    items: list[tuple[str, OperatingPoint]] = [(t.metric, t.point) for t in study.targets]
-    items += [(c.metric, c.point) for c in study.constraints]
+def reads(study: Study) -> list[tuple[str, OperatingPoint, str]]:
+    """(metric, point, case name) of every read of an `expanded` study, in `Structure.reads` order."""
+    default = study.load_cases[0].name
+    items: list[tuple[str, OperatingPoint, str]] = [(t.metric, t.point, case_of(t) or default) for t in study.targets]
+    items += [(c.metric, c.point, case_of(c) or default) for c in study.constraints]
     if study.objective.metric:
-        items.append((study.objective.metric, study.objective.point))
+        items += [(study.objective.metric, study.objective.point, name) for name in study.case_names(study.objective)]
     return items
 
 
@@ -65,33 +73,35 @@ class Numbers:
 
 
 def numbers_of(study: Study, problem: Problem) -> Numbers:
+    """The numbers of an `expanded` study for its built problem."""
     vehicle, design = study.vehicle, study.design
     items = reads(study)
-    baseline_reads = [baseline_read(vehicle, design, metric, point) for metric, point in items]
-    nt = len(study.targets)
+    baseline_reads = [baseline_read(study.vehicle_of(case), design, metric, point) for metric, point, case in items]
+    nt, nc = len(study.targets), len(study.constraints)
     lower = [v.lower for v in study.variables]
     upper = [v.upper for v in study.variables]
     base = [baseline_value(v.name, vehicle, design) for v in study.variables]
     start = np.clip([(b - lo) / (up - lo) for b, lo, up in zip(base, lower, upper)], 0.0, 1.0)
     c_scales = [scale_of(c.max, c.min, baseline_reads[nt + i]) for i, c in enumerate(study.constraints)]
     t_scales = [scale_of(t.value, baseline_reads[i]) for i, t in enumerate(study.targets)]
+    cars = [case.vehicle for case in study.load_cases]
     p = problem.params.pack(
         {
-            "vehicle": vehicle_values(vehicle),
-            "tyre": tyre_values(vehicle),
+            "vehicle": [x for car in cars for x in vehicle_values(car)],
+            "tyre": [x for car in cars for x in tyre_values(car)],
             "baseline": design_values(design),
             "lower": lower,
             "upper": upper,
             "start": start.tolist(),
-            "speed": [point.speed or DEFAULT_SPEED for _, point in items],
-            "lateral_acceleration": [point.lateral_acceleration or 0.0 for _, point in items],
+            "speed": [point.speed or DEFAULT_SPEED for _, point, _ in items],
+            "lateral_acceleration": [point.lateral_acceleration or 0.0 for _, point, _ in items],
             "target_value": [t.value for t in study.targets],
             "target_weight": [t.weight for t in study.targets],
             "target_scale": t_scales,
             "constraint_scale": c_scales,
             "change_weight": [study.objective.change_weight],
             "objective_weight": [study.objective.weight],
-            "objective_scale": [scale_of(baseline_reads[-1]) if study.objective.metric else 1.0],
+            "objective_scale": [scale_of(value) for value in baseline_reads[nt + nc :]],
         }
     )
     guard_lower, guard_upper = problem.guard_bounds()
@@ -101,9 +111,13 @@ def numbers_of(study: Study, problem: Problem) -> Numbers:
 
 
 def decode(study: Study, problem: Problem, z: np.ndarray, numbers: Numbers) -> tuple[Vehicle, Design]:
-    """The car at a scaled decision vector (the study's vehicle with its varied fields, e.g. its tyres kept)."""
+    """The car at a scaled decision vector: the study's vehicle with its varied fields (e.g. roll damping;
+    every other field, its tyres included, exactly the study's) and the design. A load case's car is
+    `Study.vehicle_of` (case, this vehicle)."""
     vehicle_vec, design_vec = problem.car(z, numbers.p)
-    vehicle = study.vehicle.replace(**dict(zip(Vehicle.field_names(), np.asarray(vehicle_vec).ravel().tolist())))
+    values = dict(zip(Vehicle.field_names(), np.asarray(vehicle_vec).ravel().tolist()))
+    varied = {v.name: values[v.name] for v in study.variables if v.name in VEHICLE_VARIABLES}
+    vehicle = study.vehicle.replace(**varied) if varied else study.vehicle
     design = Design(**dict(zip(Design.field_names(), np.asarray(design_vec).ravel().tolist())))
     return vehicle, design
 

@@ -9,11 +9,12 @@ import numpy as np
 
 from ..errors import RolldesignError
 from ..params import Design, Vehicle
+from .case_reads import case_of
 from .encoding import Numbers, decode
 from .problem import Problem
 from .reevaluation import baseline_read
 from .result import ConstraintResult
-from .study import Study
+from .study import STUDY_CAR, Study
 
 #: Relative tolerance (of each constraint's scale) within which a re-evaluated constraint counts as met.
 CONSTRAINT_TOLERANCE = 1e-6
@@ -34,7 +35,8 @@ def constraint_rows(
     nt = len(study.targets)
     rows = []
     for i, c in enumerate(study.constraints):
-        value = baseline_read(vehicle, design, c.metric, c.point)  # NaN where the design has no such value
+        car = study.vehicle_of(case_of(c) or STUDY_CAR, vehicle)  # the requirement's load case
+        value = baseline_read(car, design, c.metric, c.point)  # NaN where the design has no such value
         margins = [value - c.min if c.min is not None else math.inf, c.max - value if c.max is not None else math.inf]
         margin = min(margins) if math.isfinite(value) else -math.inf
         scale = numbers.constraint_scales[i]
@@ -54,6 +56,7 @@ def constraint_rows(
                 bool(active),
                 multiplier,
                 max(0.0, -margin),
+                case_of(c),
             )
         )
     return rows

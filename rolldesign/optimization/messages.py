@@ -28,9 +28,20 @@ def bound_text(row: ConstraintResult) -> str:
         parts.append(f">= {display_of(row.metric, row.min)}")
     if row.max is not None:
         parts.append(f"<= {display_of(row.metric, row.max)}")
-    return f"{row.metric} {' and '.join(parts)} {info.display}" + at_label(
-        OperatingPoint(row.speed, row.lateral_acceleration)
+    return (
+        f"{row.metric} {' and '.join(parts)} {info.display}"
+        + at_label(OperatingPoint(row.speed, row.lateral_acceleration))
+        + case_label(row.case)
     )
+
+
+def _unit_of(metric: str) -> str:
+    return metric_info(metric).display
+
+
+def case_label(case: str | None) -> str:
+    """`` in case 'laden'`` (empty for a study without [[case]] tables)."""
+    return f" in case {case!r}" if case else ""
 
 
 def display_of(metric: str, value: float) -> str:
@@ -76,11 +87,15 @@ def target_notes(
     if not missed:
         return notes
     names = ", ".join(
-        f"{t.metric} (error {display_of(t.metric, t.error)} {metric_info(t.metric).display})".replace(" )", ")")
+        f"{t.metric}{case_label(t.case)} (error {display_of(t.metric, t.error)} {_unit_of(t.metric)}".rstrip() + ")"
         for t in missed
     )
     notes.append(f"targets not reached together: {names}")
-    group = [t.metric for t in study.targets if t.metric in A_PRIME_ONLY]
+    per_case: dict[str | None, set[str]] = {}
+    for t in targets:
+        if t.metric in A_PRIME_ONLY:
+            per_case.setdefault(t.case, set()).add(t.metric)
+    group = max(per_case.values(), key=len, default=set())
     if len(group) >= 2:
         notes.append(
             f"{' and '.join(sorted(set(group)))} depend on the design only through the equivalent stability "

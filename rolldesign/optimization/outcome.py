@@ -7,6 +7,7 @@ import numpy as np
 
 from ..errors import RolldesignError
 from . import feasibility
+from .case_reads import case_of
 from .elastic import elastic_design
 from .encoding import Numbers, decode, reads
 from .feasibility import CONSTRAINT_TOLERANCE, constraint_rows
@@ -16,7 +17,7 @@ from .problem import Problem
 from .reevaluation import DEFAULT_SPEED, baseline_read, evaluated
 from .result import Result, TargetResult
 from .solvers import Solve
-from .study import OperatingPoint, Study
+from .study import STUDY_CAR, OperatingPoint, Study
 
 
 def result_of(
@@ -54,9 +55,12 @@ def result_of(
             t.speed,
             t.lateral_acceleration,
             t.value,
-            baseline_read(vehicle, design, t.metric, t.point),  # NaN where the design has none
+            # NaN where the design has none
+            baseline_read(study.vehicle_of(case_of(t) or STUDY_CAR, vehicle), design, t.metric, t.point),
             numbers.baseline_reads[i],
             t.weight,
+            case_of(t),
+            t.band,
         )
         for i, t in enumerate(study.targets)
     )
@@ -133,6 +137,6 @@ def _metrics_or_empty(vehicle, design, point: OperatingPoint) -> dict[str, float
 
 
 def _report_point(study: Study) -> OperatingPoint:
-    speeds = [point.speed for _, point in reads(study) if point.speed is not None]
-    accelerations = [point.lateral_acceleration for _, point in reads(study) if point.lateral_acceleration]
+    speeds = [point.speed for _, point, _ in reads(study) if point.speed is not None]
+    accelerations = [point.lateral_acceleration for _, point, _ in reads(study) if point.lateral_acceleration]
     return OperatingPoint(speeds[0] if speeds else DEFAULT_SPEED, accelerations[0] if accelerations else 0.0)

@@ -5,8 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from .case_reads import case_of
 from .encoding import Numbers
-from .messages import at_label
+from .messages import at_label, case_label
 from .problem import Problem
 from .result import RequirementSensitivity
 from .solvers import Solve
@@ -32,14 +33,18 @@ def requirement_sensitivities(study: Study, problem: Problem, numbers: Numbers, 
     values = problem.params.block(dfdp, "target_value")
     for t, d, scale in zip(study.targets, values, numbers.target_scales):
         rows.append(
-            RequirementSensitivity(f"target {t.metric}{at_label(t.point)}", t.value, float(d), 0.01 * scale * d)
+            RequirementSensitivity(
+                f"target {t.metric}{at_label(t.point)}{case_label(case_of(t))}", t.value, float(d), 0.01 * scale * d
+            )
         )
     for c, lam, scale in zip(study.constraints, run.lam_g, numbers.constraint_scales):
         if lam != 0.0:
             bound, value = ("max", c.max) if lam > 0 else ("min", c.min)
             d = -lam / scale
             rows.append(
-                RequirementSensitivity(f"{bound} {c.metric}{at_label(c.point)}", value, float(d), 0.01 * scale * d)
+                RequirementSensitivity(
+                    f"{bound} {c.metric}{at_label(c.point)}{case_label(case_of(c))}", value, float(d), 0.01 * scale * d
+                )
             )
     for v, lam in zip(study.variables, run.lam_x):  # active variable bounds (z in [0, 1])
         if lam != 0.0:

@@ -36,7 +36,12 @@ LIMIT_MARGIN = 1.01
 
 @dataclass(frozen=True)
 class Structure:
-    """What the built solver depends on (everything else is a parameter)."""
+    """What the built solver depends on (everything else is a parameter).
+
+    ``targets`` and ``constraints`` hold one entry per (requirement, load case) read: the metric and
+    the index of its case among ``cases`` (the number of load cases); ``objective_cases`` the cases
+    whose ``objective_metric`` is summed; ``worst_case`` minimises the largest per-case target error.
+    """
 
     kind: str
     variables: tuple[str, ...]
@@ -44,26 +49,43 @@ class Structure:
     constraints: tuple[str, ...]
     objective_metric: str | None
     objective_sense: str
+    cases: int = 1
+    target_cases: tuple[int, ...] = ()
+    constraint_cases: tuple[int, ...] = ()
+    objective_cases: tuple[int, ...] = (0,)
+    worst_case: bool = False
+
+    @property
+    def reads(self) -> tuple[tuple[str, int], ...]:
+        """(metric, case) of every read: targets, then constraints, then the objective metric per case."""
+        objective = [(self.objective_metric, c) for c in self.objective_cases] if self.objective_metric else []
+        return (
+            *zip(self.targets, self.target_cases or (0,) * len(self.targets)),
+            *zip(self.constraints, self.constraint_cases or (0,) * len(self.constraints)),
+            *objective,
+        )
 
     @property
     def guards(self) -> tuple[tuple[str, int | None], ...]:
-        """Implicit constraints, each (kind, read index); reads are numbered targets first, then
-        constraints, then the objective metric:
+        """Implicit constraints, each (kind, index); reads are numbered as in `reads`:
 
-        - ("roll", None): always, static roll stability;
+        - ("roll", c): for every case c, static roll stability;
         - ("yaw", i): read i needs an oscillatory yaw mode of the equivalent 2-DOF model;
-        - ("inertia", None): a 3-DOF mode or response is read: a positive-definite mass matrix;
+        - ("inertia", c): a 3-DOF mode or response is read: a positive-definite mass matrix, every case;
         - ("stable", i): read i is a step or frequency response, which needs a stable 3-DOF car;
-        - ("limit", i): load-sensitive tyres: read i's lateral acceleration must be below the limit.
+        - ("limit", i): load-sensitive tyres: read i's lateral acceleration must be below the limit;
+        - ("epigraph", c): worst case: the bound t >= case c's target error.
         """
-        reads = (*self.targets, *self.constraints, *([self.objective_metric] if self.objective_metric else []))
-        guards: list[tuple[str, int | None]] = [("roll", None)]
+        reads = [name for name, _ in self.reads]
+        guards: list[tuple[str, int | None]] = [("roll", c) for c in range(self.cases)]
         guards += [("yaw", i) for i, name in enumerate(reads) if name in NEEDS_OSCILLATORY_YAW]
         if any(name in MODE_METRICS or name in RESPONSE_METRICS for name in reads):
-            guards.append(("inertia", None))
+            guards += [("inertia", c) for c in range(self.cases)]
         guards += [("stable", i) for i, name in enumerate(reads) if name in RESPONSE_METRICS]
         if self.kind == "load_sensitive":
             guards += [("limit", i) for i in range(len(reads))]
+        if self.worst_case:
+            guards += [("epigraph", c) for c in range(self.cases)]
         return tuple(guards)
 
 
@@ -107,76 +129,117 @@ class Problem:
         self.structure = structure
         model = compiled_model(structure.kind)
         n, nt, nc = len(structure.variables), len(structure.targets), len(structure.constraints)
-        reads = nt + nc + (1 if structure.objective_metric else 0)
+        read_cases = [case for _, case in structure.reads]
+        n_vehicle, n_tyre = len(Vehicle.field_names()), model.function.size1_in(4)
         self.params = P = _Parameters(
             {
-                "vehicle": len(Vehicle.field_names()),
-                "tyre": model.function.size1_in(4),
+                "vehicle": structure.cases * n_vehicle,
+                "tyre": structure.cases * n_tyre,
                 "baseline": len(Design.field_names()),
                 "lower": n,
                 "upper": n,
                 "start": n,
-                "speed": reads,
-                "lateral_acceleration": reads,
+                "speed": len(read_cases),
+                "lateral_acceleration": len(read_cases),
                 "target_value": nt,
                 "target_weight": nt,
                 "target_scale": nt,
                 "constraint_scale": nc,
                 "change_weight": 1,
                 "objective_weight": 1,
-                "objective_scale": 1,
+                "objective_scale": len(structure.objective_cases) if structure.objective_metric else 0,
             }
         )
         self.z = z = ca.SX.sym("z", n)
-        vehicle, design = self._car(z)
-        self.car = ca.Function("car", [z, P.vector], [vehicle, design], ["z", "p"], ["vehicle", "design"])
+        vehicles, design = self._car(z)
+        tyres = [P["tyre"][c * n_tyre : (c + 1) * n_tyre] for c in range(structure.cases)]
+        self.car = ca.Function("car", [z, P.vector], [vehicles[0], design], ["z", "p"], ["vehicle", "design"])
 
-        def metric(name: str, i: int, speed=None, lateral_acceleration=None) -> ca.SX:
+        def metric(name: str, i: int | None, speed=None, lateral_acceleration=None, case: int | None = None):
+            """Metric ``name`` at read i's point and case (or at the given point, in ``case``)."""
+            case = read_cases[i] if case is None else case
             speed = P["speed"][i] if speed is None else speed
             a_y = P["lateral_acceleration"][i] if lateral_acceleration is None else lateral_acceleration
-            return model.subset((name,))(vehicle, design, speed, a_y, P["tyre"])
+            return model.subset((name,))(vehicles[case], design, speed, a_y, tyres[case])
 
         target_values = [metric(name, i) for i, name in enumerate(structure.targets)]
         constraint_values = [metric(name, nt + i) for i, name in enumerate(structure.constraints)]
         residuals = [(value - P["target_value"][i]) / P["target_scale"][i] for i, value in enumerate(target_values)]
-        f = sum((P["target_weight"][i] * r**2 for i, r in enumerate(residuals)), ca.SX(0))
-        f += P["change_weight"] * ca.sumsqr(z - P["start"])
+        errors = [P["target_weight"][i] * r**2 for i, r in enumerate(residuals)]
+        case_errors = [
+            sum((e for e, c in zip(errors, read_cases[:nt]) if c == case), ca.SX(0)) for case in range(structure.cases)
+        ]
+        other = P["change_weight"] * ca.sumsqr(z - P["start"])
         if structure.objective_metric:
             sign = 1 if structure.objective_sense == "minimize" else -1
-            f += sign * P["objective_weight"] * metric(structure.objective_metric, nt + nc) / P["objective_scale"]
+            for k in range(len(structure.objective_cases)):
+                value = metric(structure.objective_metric, nt + nc + k)
+                other += sign * P["objective_weight"] * value / P["objective_scale"][k]
+        # worst case (epigraph): min t + other, t >= E_c for every case; the design-only objective is max_c E_c
+        if structure.worst_case:
+            bound = ca.SX.sym("t")
+            self.x, f = ca.vertcat(z, bound), bound + other
+            self.objective = ca.Function("objective", [z, P.vector], [ca.mmax(ca.vertcat(*case_errors)) + other])
+        else:
+            bound = None
+            self.x, f = z, sum(errors, ca.SX(0)) + other
+            self.objective = ca.Function("objective", [z, P.vector], [f])
+        self.case_errors = ca.Function("case_errors", [z, P.vector], [ca.vertcat(*case_errors)])
         g = [value / P["constraint_scale"][i] for i, value in enumerate(constraint_values)]
         self.guard_labels, self.guard_lower = [], []
+        roll_inertia = Vehicle.field_names().index("roll_inertia")
         for kind, i in structure.guards:
             if kind == "roll":
-                g.append(metric("effective_roll_stiffness", 0, 1.0, 0.0) / metric("roll_stiffness_total", 0, 1.0, 0.0))
+                g.append(
+                    metric("effective_roll_stiffness", None, 1.0, 0.0, case=i)
+                    / metric("roll_stiffness_total", None, 1.0, 0.0, case=i)
+                )
                 label, lower = f"roll stability: K_phi' >= {ROLL_STABILITY_MARGIN:.0%} of K_phi", ROLL_STABILITY_MARGIN
             elif kind == "yaw":
                 g.append(metric("natural_frequency_squared", i, lateral_acceleration=0.0))
                 label, lower = "oscillatory yaw mode: P'^2 > 0", MIN_NATURAL_FREQUENCY_SQUARED
             elif kind == "inertia":
                 g.append(
-                    metric("reduced_roll_inertia", 0, 1.0, 0.0)
-                    / P["vehicle"][Vehicle.field_names().index("roll_inertia")]
+                    metric("reduced_roll_inertia", None, 1.0, 0.0, case=i) / P["vehicle"][i * n_vehicle + roll_inertia]
                 )
                 label, lower = "positive-definite 3-DOF mass matrix: reduced roll inertia >= 1 % of I_phi", 0.01
             elif kind == "stable":
                 g.append(-metric("max_real_eigenvalue", i, lateral_acceleration=0.0))
                 label, lower = "stable 3-DOF car: max real eigenvalue < 0", MIN_DECAY_RATE
-            else:
+            elif kind == "limit":
                 a_y = ca.fabs(P["lateral_acceleration"][i])
                 g.append(metric("lateral_acceleration_limit", i) - LIMIT_MARGIN * a_y)
                 label, lower = "steady state exists: a_y below the lateral-acceleration limit", 0.0
+            else:
+                g.append(bound - case_errors[i])
+                label, lower = "worst case: bound above every case's target error", 0.0
             self.guard_labels.append(label)
             self.guard_lower.append(lower)
         self.f, self.g = f, ca.vertcat(*g)
         self.n_constraints = nc
-        self.objective = ca.Function("objective", [z, P.vector], [f])
         self.target_jacobian = ca.Function(
             "target_jacobian", [z, P.vector], [ca.jacobian(ca.vertcat(*residuals), z) if residuals else ca.SX(0, n)]
         )
 
-    def _car(self, z: ca.SX) -> tuple[ca.SX, ca.SX]:
-        """Vehicle and design vectors as expressions of the scaled variables z."""
+    def full_start(self, z0, p) -> list[float]:
+        """The NLP's starting vector: the scaled design ``z0``, and for the worst case its bound t at the
+        largest case error there (a feasible start for the epigraph rows)."""
+        z0 = [float(v) for v in z0]
+        if not self.structure.worst_case:
+            return z0
+        errors = [float(e) for e in ca.DM(self.case_errors(z0, p)).full().ravel()]
+        finite = [e for e in errors if e == e and abs(e) != float("inf")]
+        return [*z0, max(finite, default=0.0)]
+
+    def x_bounds(self, extra: int = 0) -> tuple[list[float], list[float]]:
+        """Bounds of the NLP's x: the scaled design in [0, 1], the worst-case bound t >= 0, then
+        ``extra`` entries in [0, inf) (the elastic problem's slacks)."""
+        n = len(self.structure.variables)
+        more = extra + (1 if self.structure.worst_case else 0)
+        return [0.0] * (n + more), [1.0] * n + [ca.inf] * more
+
+    def _car(self, z: ca.SX) -> tuple[list[ca.SX], ca.SX]:
+        """Each case's vehicle vector and the design vector, as expressions of the scaled variables z."""
         P, names = self.params, self.structure.variables
         value = {name: P["lower"][i] + (P["upper"][i] - P["lower"][i]) * z[i] for i, name in enumerate(names)}
         design_names = Design.field_names()
@@ -188,10 +251,13 @@ class Problem:
             split = value.get("roll_stiffness_split", front / (front + rear))
             design["roll_stiffness_front"], design["roll_stiffness_rear"] = total * split, total * (1 - split)
         vehicle_names = Vehicle.field_names()
-        vehicle = [P["vehicle"][i] for i in range(len(vehicle_names))]
-        for name in set(names) & set(VEHICLE_VARIABLES):
-            vehicle[vehicle_names.index(name)] = value[name]
-        return ca.vertcat(*vehicle), ca.vertcat(*(design[name] for name in design_names))
+        vehicles = []
+        for case in range(self.structure.cases):
+            vehicle = [P["vehicle"][case * len(vehicle_names) + i] for i in range(len(vehicle_names))]
+            for name in set(names) & set(VEHICLE_VARIABLES):
+                vehicle[vehicle_names.index(name)] = value[name]
+            vehicles.append(ca.vertcat(*vehicle))
+        return vehicles, ca.vertcat(*(design[name] for name in design_names))
 
     def guard_bounds(self) -> tuple[list[float], list[float]]:
         return list(self.guard_lower), [ca.inf] * len(self.guard_lower)
@@ -216,7 +282,7 @@ class Problem:
 
     @cached_property
     def _nlp(self) -> dict:
-        return {"x": self.z, "p": self.params.vector, "f": self.f, "g": self.g}
+        return {"x": self.x, "p": self.params.vector, "f": self.f, "g": self.g}
 
     @cached_property
     def sqp_solver(self) -> ca.Function:
@@ -246,7 +312,7 @@ class Problem:
         s_lo, s_hi = ca.SX.sym("s_lo", nc), ca.SX.sym("s_hi", nc)
         g = ca.vertcat(self.g[:nc] + s_lo - s_hi, self.g[nc:])
         f = ca.sum1(s_lo + s_hi) + 1e-6 * ca.sumsqr(self.z - self.params["start"])
-        nlp = {"x": ca.vertcat(self.z, s_lo, s_hi), "p": self.params.vector, "f": f, "g": g}
+        nlp = {"x": ca.vertcat(self.x, s_lo, s_hi), "p": self.params.vector, "f": f, "g": g}
         return _nlpsol("rolldesign_elastic", "ipopt", nlp, self.options(False))
 
 

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass, field
+from pathlib import Path
 
 from ..model.registry import metric_info
+from ..output import write_csv
 from ..params import Design, Vehicle
 from ..report import display_factor, display_value, finite_or_none, format_number, format_table, json_safe
 from .study import OperatingPoint, baseline_value, variable_units
@@ -28,6 +31,29 @@ def _unit(metric: str) -> str:
     return metric_info(metric).display
 
 
+def _si_unit(metric: str) -> str:
+    return metric_info(metric).unit or "1"
+
+
+#: Columns of `Result.to_csv` (values SI; ``unit`` is the SI unit of each row's values).
+CSV_HEADER = (
+    "kind",
+    "name",
+    "case",
+    "speed [m/s]",
+    "lateral_acceleration [m/s**2]",
+    "requested",
+    "tolerance",
+    "min",
+    "max",
+    "before",
+    "after",
+    "margin",
+    "passed",
+    "unit",
+)
+
+
 @dataclass(frozen=True)
 class TargetResult:
     """One target: requested and achieved values (SI), error = achieved - requested."""
@@ -39,13 +65,31 @@ class TargetResult:
     achieved: float
     baseline: float
     weight: float
+    #: The load case (None: the study has no [[case]] tables).
+    case: str | None = None
+    #: The pass band: |error| <= tolerance passes (SI; `Target.band`).
+    tolerance: float = math.inf
 
     @property
     def error(self) -> float:
         return self.achieved - self.requested
 
+    @property
+    def margin(self) -> float:
+        """tolerance - |error| (> 0 inside the band, < 0 outside; -inf where the design has no value)."""
+        return self.tolerance - abs(self.error) if math.isfinite(self.achieved) else -math.inf
+
+    @property
+    def passed(self) -> bool:
+        return self.margin >= 0
+
     def to_dict(self) -> dict:
-        return {**json_safe(asdict(self)), "error": finite_or_none(self.error)}
+        return {
+            **json_safe(asdict(self)),
+            "error": finite_or_none(self.error),
+            "margin": finite_or_none(self.margin),
+            "passed": self.passed,
+        }
 
 
 @dataclass(frozen=True)
@@ -69,9 +113,16 @@ class ConstraintResult:
     active: bool
     multiplier: float
     violation: float = 0.0
+    #: The load case (None: the study has no [[case]] tables).
+    case: str | None = None
+
+    @property
+    def passed(self) -> bool:
+        """The bound holds (``margin`` is 0 within the re-evaluation tolerance, 1e-6 of its scale)."""
+        return math.isfinite(self.value) and self.margin >= 0
 
     def to_dict(self) -> dict:
-        return json_safe(asdict(self))
+        return {**json_safe(asdict(self)), "passed": self.passed}
 
 
 @dataclass(frozen=True)
@@ -196,6 +247,29 @@ class Result:
             del data["solve_time"]
         return data
 
+    def to_csv(self, path) -> Path:
+        """Write the result's tables as CSV (atomically): one row per target, constraint (per load case)
+        and variable, SI values; the header names each column with its unit, and the ``unit`` column
+        gives the SI unit of a row's values. Returns the path."""
+        rows = []
+        for t in self.targets:
+            rows.append(
+                ("target", t.metric, t.case, t.speed, t.lateral_acceleration, t.requested, t.tolerance, None, None,
+                 t.baseline, t.achieved, t.margin, t.passed, _si_unit(t.metric))
+            )  # fmt: skip
+        for c in self.constraints:
+            rows.append(
+                ("constraint", c.metric, c.case, c.speed, c.lateral_acceleration, None, None, c.min, c.max,
+                 c.baseline, c.value, c.margin, c.passed, _si_unit(c.metric))
+            )  # fmt: skip
+        for name in self.variables:
+            before, after = self.variable_value(name, "before"), self.variable_value(name)
+            rows.append(
+                ("variable", name, None, None, None, None, None, None, None, before, after, None, None,
+                 variable_units(name)[0] or "1")
+            )  # fmt: skip
+        return write_csv(path, CSV_HEADER, rows)
+
     def report(self) -> str:
         """A readable report in display units: outcome, targets, constraints, design before -> after."""
         head = "SOLVED: all constraints hold" if self.success else "NOT SOLVED: the design below is NOT OPTIMAL"
@@ -210,43 +284,43 @@ class Result:
         if self.message:
             lines.append(self.message)
         if self.targets:
+            cases = any(t.case for t in self.targets)
             rows = [
                 (
                     t.metric,
+                    *((t.case,) if cases else ()),
                     OperatingPoint(t.speed, t.lateral_acceleration).label(),
                     _shown(t.metric, t.requested),
                     _shown(t.metric, t.baseline),
                     _shown(t.metric, t.achieved),
                     _shown(t.metric, t.error),
+                    _shown(t.metric, t.tolerance),
+                    "pass" if t.passed else "FAIL",
                     _unit(t.metric),
                 )
                 for t in self.targets
             ]
-            lines += [
-                "",
-                "Targets",
-                format_table(rows, ("metric", "at", "requested", "before", "achieved", "error", "unit")),
-            ]
+            header = ("metric", *(("case",) if cases else ()), "at", "requested", "before", "achieved", "error")
+            lines += ["", "Targets", format_table(rows, (*header, "tolerance", "", "unit"))]
         if self.constraints:
+            cases = any(c.case for c in self.constraints)
             rows = [
                 (
                     c.metric,
+                    *((c.case,) if cases else ()),
                     OperatingPoint(c.speed, c.lateral_acceleration).label(),
                     _shown(c.metric, c.min),
                     _shown(c.metric, c.max),
                     _shown(c.metric, c.baseline),
                     _shown(c.metric, c.value),
                     _shown(c.metric, c.margin),
-                    "active" if c.active else "",
+                    ("pass" if c.passed else "FAIL") + (", active" if c.active else ""),
                     _unit(c.metric),
                 )
                 for c in self.constraints
             ]
-            lines += [
-                "",
-                "Constraints",
-                format_table(rows, ("metric", "at", "min", "max", "before", "after", "margin", "", "unit")),
-            ]
+            header = ("metric", *(("case",) if cases else ()), "at", "min", "max", "before", "after", "margin")
+            lines += ["", "Constraints", format_table(rows, (*header, "", "unit"))]
         rows = []
         for name in self.variables:
             unit, display, _ = variable_units(name)

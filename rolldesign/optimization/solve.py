@@ -19,6 +19,7 @@ import numpy as np
 from ..errors import InputError
 from ..params import whole_number
 from . import feasibility
+from .case_reads import expanded
 from .encoding import numbers_of, scaled, structure_of
 from .outcome import result_of
 from .parallel import check_parallel, in_chunks, process_pool, size_of, stopped
@@ -78,6 +79,7 @@ def optimize(
     """
     if not isinstance(study, Study):
         raise InputError(f"study: expected a Study, got {type(study).__name__}")
+    study = expanded(study)  # one target / constraint per load case it applies to
     whole_number(starts, "starts", 1)
     if method not in METHODS:
         raise InputError(f"method = {method!r}: expected one of {', '.join(map(repr, METHODS))}")

@@ -65,23 +65,26 @@ def call_solver(solver, quiet: bool = True, **arguments) -> tuple[dict, float]:
 
 def run_ipopt(problem: Problem, numbers: Numbers, z0: np.ndarray, verbose: bool) -> Solve:
     solver = problem.verbose_solver if verbose else problem.solver
-    return _solve_of(solver, *call_solver(solver, not verbose, **_arguments(numbers, z0)))
+    return _solve_of(problem, solver, *call_solver(solver, not verbose, **_arguments(problem, numbers, z0)))
 
 
 def run_sqp(problem: Problem, numbers: Numbers, z0: np.ndarray) -> Solve:
     """One solve with `Problem.sqp_solver`."""
-    solve = _solve_of(problem.sqp_solver, *call_solver(problem.sqp_solver, **_arguments(numbers, z0)))
+    solver = problem.sqp_solver
+    solve = _solve_of(problem, solver, *call_solver(solver, **_arguments(problem, numbers, z0)))
     solve.solver = "sqpmethod"
     return solve
 
 
-def _arguments(numbers: Numbers, z0: np.ndarray) -> dict:
-    return {"x0": z0, "p": numbers.p, "lbx": 0.0, "ubx": 1.0, "lbg": numbers.lbg, "ubg": numbers.ubg}
+def _arguments(problem: Problem, numbers: Numbers, z0: np.ndarray) -> dict:
+    lbx, ubx = problem.x_bounds()
+    x0 = problem.full_start(z0, numbers.p)
+    return {"x0": x0, "p": numbers.p, "lbx": lbx, "ubx": ubx, "lbg": numbers.lbg, "ubg": numbers.ubg}
 
 
-def _solve_of(solver, out: dict, elapsed: float) -> Solve:
+def _solve_of(problem: Problem, solver, out: dict, elapsed: float) -> Solve:
     stats = solver.stats()
-    z = np.asarray(out["x"]).ravel()
+    z = np.asarray(out["x"]).ravel()[: len(problem.structure.variables)]  # (without a worst-case bound)
     z = snap(z)
     return Solve(
         z,

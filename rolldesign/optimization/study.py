@@ -9,11 +9,10 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 from ..errors import InputError, suggest
-from ..files import car_of, check_keys, read_toml
+from ..loadcase import LoadCase
 from ..model.compiled import registry, tyre_kind
 from ..model.registry import METRICS, TYRE_METRICS, metric_info
 from ..params import Design, Vehicle, car_field_info
@@ -137,11 +136,29 @@ def _metric_and_point(metric: str, speed: object, lateral_acceleration: object, 
 
 class _ReadAtPoint:
     """A metric read at an operating point: checks the metric and converts ``speed`` and
-    ``lateral_acceleration`` in place (the subclasses are frozen dataclasses with those fields)."""
+    ``lateral_acceleration`` in place (the subclasses are frozen dataclasses with those fields).
+
+    ``cases`` names the load cases it applies to (None: every case of the study).
+    """
 
     metric: str | None
     speed: float | None
     lateral_acceleration: float | None
+    cases: tuple[str, ...] | None
+
+    def _resolve_cases(self, where: str) -> None:
+        cases = self.cases
+        if cases is None:
+            return
+        names = [cases] if isinstance(cases, str) else cases
+        if isinstance(names, Mapping) or not hasattr(names, "__iter__"):
+            raise InputError(f"{where}: cases = {cases!r}: expected a case name or a list of names")
+        names = tuple(names)
+        if not names or not all(isinstance(n, str) and n for n in names):
+            raise InputError(f"{where}: cases = {cases!r}: expected a case name or a non-empty list of names")
+        if len(set(names)) != len(names):
+            raise InputError(f"{where}: case {next(n for n in names if names.count(n) > 1)!r} is named twice")
+        object.__setattr__(self, "cases", names)
 
     def _resolve_point(self, where: str) -> None:
         point = _metric_and_point(self.metric, self.speed, self.lateral_acceleration, where)
@@ -153,6 +170,28 @@ class _ReadAtPoint:
         return OperatingPoint(self.speed, self.lateral_acceleration)
 
 
+#: The pass tolerance of a target without ``tolerance =``: 5 % of its value (a check of a target of
+#: value 0 needs an explicit absolute tolerance).
+DEFAULT_TOLERANCE = "5 %"
+
+
+def _tolerance(value: object, unit: str, where: str) -> float | str:
+    """A tolerance as given: ``"x %"`` (kept as the string ``"x %"``) or an absolute value (SI float) >= 0."""
+    if isinstance(value, str) and value.strip().endswith("%"):
+        number = value.strip()[:-1].strip()
+        try:
+            percent = float(number)
+        except ValueError:
+            raise InputError(f"{where} = {value!r}: expected a percentage such as '2 %'") from None
+        if not (math.isfinite(percent) and percent >= 0):
+            raise InputError(f"{where} = {value!r}: expected a percentage >= 0")
+        return f"{percent:g} %"
+    number = to_si(value, unit, where)
+    if number < 0:
+        raise InputError(f"{where} = {shown(value, number)}: expected a tolerance >= 0")
+    return number
+
+
 @dataclass(frozen=True)
 class Target(_ReadAtPoint):
     """A least-squares target: weight * ((metric - value) / scale)^2 in the objective."""
@@ -162,12 +201,28 @@ class Target(_ReadAtPoint):
     weight: float = 1.0
     speed: float | None = None
     lateral_acceleration: float | None = None
+    cases: tuple[str, ...] | None = None
+    #: The pass band of a requirement check (`rolldesign.check`): an absolute value (SI or a unit string,
+    #: ``"0.1 deg/g"``) or a percentage of ``value`` (``"2 %"``); None: `DEFAULT_TOLERANCE`.
+    tolerance: float | str | None = None
     where: str = field(default="target", compare=False, repr=False)
 
     def __post_init__(self) -> None:
         self._resolve_point(self.where)
-        object.__setattr__(self, "value", to_si(self.value, metric_info(self.metric).unit or "", f"{self.where}.value"))
+        self._resolve_cases(self.where)
+        unit = metric_info(self.metric).unit or ""
+        object.__setattr__(self, "value", to_si(self.value, unit, f"{self.where}.value"))
         object.__setattr__(self, "weight", _finite_positive_weight(self.weight, f"{self.where}.weight"))
+        if self.tolerance is not None:
+            object.__setattr__(self, "tolerance", _tolerance(self.tolerance, unit, f"{self.where}.tolerance"))
+
+    @property
+    def band(self) -> float:
+        """The absolute pass tolerance [SI]: |achieved - value| <= band passes a check."""
+        tolerance = DEFAULT_TOLERANCE if self.tolerance is None else self.tolerance
+        if isinstance(tolerance, str):  # "x %"
+            return abs(self.value) * float(tolerance.rstrip("% ")) / 100
+        return tolerance
 
 
 @dataclass(frozen=True)
@@ -179,10 +234,12 @@ class Constraint(_ReadAtPoint):
     max: float | None = None
     speed: float | None = None
     lateral_acceleration: float | None = None
+    cases: tuple[str, ...] | None = None
     where: str = field(default="constraint", compare=False, repr=False)
 
     def __post_init__(self) -> None:
         self._resolve_point(self.where)
+        self._resolve_cases(self.where)
         unit = metric_info(self.metric).unit or ""
         for bound in ("min", "max"):
             value = getattr(self, bound)
@@ -201,7 +258,10 @@ class Objective(_ReadAtPoint):
     """Terms beyond the targets: change penalty, and optionally minimise or maximise one metric.
 
     ``change_weight`` multiplies sum(((x - x_baseline) / (upper - lower))^2) over the variables.
-    ``metric`` with ``sense`` "minimize"/"maximize" adds weight * metric / |baseline metric|.
+    ``metric`` with ``sense`` "minimize"/"maximize" adds weight * metric / |baseline metric| (summed
+    over its ``cases``, default every case). ``worst_case``: the target term is the largest, over the
+    cases, of each case's sum of weighted squared target errors (an epigraph variable in the NLP)
+    instead of their sum.
     """
 
     change_weight: float = 0.0
@@ -210,8 +270,13 @@ class Objective(_ReadAtPoint):
     weight: float = 1.0
     speed: float | None = None
     lateral_acceleration: float | None = None
+    cases: tuple[str, ...] | None = None
+    worst_case: bool = False
 
     def __post_init__(self) -> None:
+        self._resolve_cases("objective")
+        if not isinstance(self.worst_case, bool):
+            raise InputError(f"objective.worst_case = {self.worst_case!r}: expected true or false")
         object.__setattr__(
             self, "change_weight", _finite_positive_weight(self.change_weight, "objective.change_weight")
         )
@@ -222,9 +287,18 @@ class Objective(_ReadAtPoint):
             self._resolve_point(f"objective.{self.sense}")
 
 
+#: The name of the one load case of a study without ``[[case]]`` tables (its rows show no case).
+STUDY_CAR = "study car"
+
+
 @dataclass(frozen=True)
 class Study:
-    """A complete design problem. ``design`` is the baseline and the starting point."""
+    """A complete design problem. ``design`` is the baseline and the starting point.
+
+    ``cases`` are the load cases (`rolldesign.loadcase.LoadCase`: the study's car changed by overrides,
+    a payload or another tyre); none: the study's car is the one case. One set of variables serves
+    every case; a requirement applies to the cases it names (``cases``), by default to every case.
+    """
 
     vehicle: Vehicle
     design: Design
@@ -233,6 +307,7 @@ class Study:
     constraints: tuple[Constraint, ...] = ()
     objective: Objective = Objective()
     name: str = "study"
+    cases: tuple[LoadCase, ...] = ()
 
     def __post_init__(self) -> None:
         for name, cls in (("vehicle", Vehicle), ("design", Design), ("objective", Objective)):
@@ -240,7 +315,12 @@ class Study:
                 article = "an" if name == "objective" else "a"
                 got = type(getattr(self, name)).__name__
                 raise InputError(f"study.{name}: expected {article} {cls.__name__}, got {got}")
-        for name, cls in (("variables", Variable), ("targets", Target), ("constraints", Constraint)):
+        for name, cls in (
+            ("variables", Variable),
+            ("targets", Target),
+            ("constraints", Constraint),
+            ("cases", LoadCase),
+        ):
             items = getattr(self, name)
             if isinstance(items, (str, Mapping)) or not hasattr(items, "__iter__"):
                 raise InputError(f"study.{name}: expected a sequence of {cls.__name__}, got {type(items).__name__}")
@@ -261,6 +341,7 @@ class Study:
                 f"variables: {sorted(derived)[0]!r} and {sorted(direct)[0]!r} both set the roll stiffnesses; "
                 "use either front/rear or total/split"
             )
+        self._check_cases(names)
         available = registry(tyre_kind(self.vehicle))
         for item in (*self.targets, *self.constraints, self.objective):
             if item.metric is not None and item.metric not in available:
@@ -275,89 +356,56 @@ class Study:
         ):
             raise InputError("study: nothing to optimise (no target, constraint or objective)")
 
+    def _check_cases(self, variables: list[str]) -> None:
+        case_names = [case.name for case in self.cases]
+        if len(set(case_names)) != len(case_names):
+            raise InputError(
+                f"[[case]]: the name {next(n for n in case_names if case_names.count(n) > 1)!r} is used twice"
+            )
+        kind = tyre_kind(self.vehicle)
+        for case in self.cases:
+            if tyre_kind(case.vehicle) != kind:
+                raise InputError(
+                    f"case {case.name!r}: its tyre model ({tyre_kind(case.vehicle)}) differs from the study car's "
+                    f"({kind}): give the [tyre] table in the study, a [case.tyre] only changes its keys"
+                )
+            varied = [name for name in variables if name in VEHICLE_VARIABLES and name in case.changes]
+            if varied:
+                raise InputError(
+                    f"case {case.name!r}: sets {varied[0]!r}, which the study varies (one value for every case)"
+                )
+        for item in (*self.targets, *self.constraints, self.objective):
+            for name in item.cases or ():
+                if not self.cases:
+                    raise InputError(f"{_where(item)}: case {name!r}: the study has no [[case]] tables")
+                if name not in case_names:
+                    raise InputError(f"{_where(item)}: unknown case {name!r}{suggest(name, case_names)}")
+
+    @property
+    def load_cases(self) -> tuple[LoadCase, ...]:
+        """The cases, or the study's car as the one case (named `STUDY_CAR`)."""
+        return self.cases or (LoadCase(STUDY_CAR, self.vehicle),)
+
+    def case_names(self, item: Target | Constraint | Objective) -> tuple[str, ...]:
+        """The names of the cases ``item`` applies to (its ``cases``, or every case)."""
+        return item.cases or tuple(case.name for case in self.load_cases)
+
+    def vehicle_of(self, case: str, varied: Vehicle | None = None) -> Vehicle:
+        """The car of case ``case``, with the study's varied vehicle fields taken from ``varied``
+        (a decoded design's vehicle; None: the baseline)."""
+        car = next((c.vehicle for c in self.load_cases if c.name == case), None)
+        if car is None:
+            raise InputError(f"unknown case {case!r}{suggest(case, [c.name for c in self.load_cases])}")
+        if varied is None:
+            return car
+        names = [v.name for v in self.variables if v.name in VEHICLE_VARIABLES]
+        return car.replace(**{name: getattr(varied, name) for name in names}) if names else car
+
     def replace(self, **changes: Any) -> Study:
         import dataclasses
 
         return dataclasses.replace(self, **changes)
 
 
-def _table(value: Any, where: str) -> Mapping[str, Any]:
-    if not isinstance(value, Mapping):
-        raise InputError(f"{where} must be a table, got {value!r}")
-    return value
-
-
-def _array_of_tables(data: Mapping[str, Any], key: str) -> list[Mapping[str, Any]]:
-    items = data.get(key, [])
-    if not isinstance(items, list):
-        raise InputError(f"[[{key}]] must be an array of tables (write [[{key}]] for each entry)")
-    return [_table(item, f"[[{key}]] #{i + 1}") for i, item in enumerate(items)]
-
-
-_TARGET_KEYS = ("metric", "value", "weight", "speed", "lateral_acceleration")
-_CONSTRAINT_KEYS = ("metric", "min", "max", "speed", "lateral_acceleration")
-_OBJECTIVE_KEYS = ("change_weight", "minimize", "maximize", "weight", "speed", "lateral_acceleration")
-
-
-def study_from_dict(data: Mapping[str, Any], source: str = "study", base: Path | None = None) -> Study:
-    """Build a `Study` from parsed TOML (see `load_study`)."""
-    vehicle, design = car_of(data, source, base)  # its errors name their file already
-    try:
-        variables = []
-        for name, bounds in _table(data.get("variables", {}), "[variables]").items():
-            if not (isinstance(bounds, list) and len(bounds) == 2):
-                raise InputError(f"variables.{name} = {bounds!r}: expected [lower, upper]")
-            variables.append(Variable(name, *bounds))
-        targets = []
-        for i, item in enumerate(_array_of_tables(data, "target")):
-            where = f"target #{i + 1}"
-            check_keys(item, _TARGET_KEYS, where)
-            if "metric" not in item or "value" not in item:
-                raise InputError(f"{where}: needs metric = ... and value = ...")
-            targets.append(Target(**item, where=where))
-        constraints = []
-        for i, item in enumerate(_array_of_tables(data, "constraint")):
-            where = f"constraint #{i + 1}"
-            check_keys(item, _CONSTRAINT_KEYS, where)
-            if "metric" not in item:
-                raise InputError(f"{where}: needs metric = ...")
-            constraints.append(Constraint(**item, where=where))
-        objective = _objective(_table(data.get("objective", {}), "[objective]"))
-        return Study(
-            vehicle, design, tuple(variables), tuple(targets), tuple(constraints), objective, name=Path(source).stem
-        )
-    except InputError as exc:
-        raise InputError(f"{source}: {exc}") from None
-
-
-def _objective(table: Mapping[str, Any]) -> Objective:
-    check_keys(table, _OBJECTIVE_KEYS, "[objective]")
-    if "minimize" in table and "maximize" in table:
-        raise InputError("[objective]: give minimize or maximize, not both")
-    sense = "maximize" if "maximize" in table else "minimize"
-    return Objective(
-        change_weight=table.get("change_weight", 0.0),
-        metric=table.get(sense),
-        sense=sense,
-        weight=table.get("weight", 1.0),
-        speed=table.get("speed"),
-        lateral_acceleration=table.get("lateral_acceleration"),
-    )
-
-
-def load_study(path: str | Path) -> Study:
-    """Read a study TOML file.
-
-    The file holds ``[vehicle]`` and ``[design]`` (or ``car = "file.toml"`` naming a car file, whose
-    design a ``[design]`` table may partly override), ``[variables]`` (name = [lower, upper]),
-    ``[[target]]`` and ``[[constraint]]`` entries and an optional ``[objective]``.
-
-    Raises
-    ------
-    InputError
-        Unknown metric or variable (with the nearest valid name), lower > upper, a speed-dependent
-        metric without speed, wrong units, impossible values.
-    """
-    data = read_toml(path)  # checks that path is one
-    path = Path(path)
-    return study_from_dict(data, str(path), path.parent)
+def _where(item: Target | Constraint | Objective) -> str:
+    return getattr(item, "where", "objective")
