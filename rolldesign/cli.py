@@ -2,7 +2,8 @@
 
 Exit status: 0 success; 1 a study not solved (infeasible or IPOPT not converged: the report is still
 printed), a requirement that fails ``check``, or an internal error; 2 bad input; 130 interrupted
-(Ctrl-C). Every error is one line on stderr, never a traceback, unless ``--debug`` is given (``rolldesign --debug evaluate ...``).
+(Ctrl-C). Every error is one line on stderr, never a traceback, unless ``--debug`` is given
+(``rolldesign --debug evaluate ...``).
 """
 
 from __future__ import annotations
