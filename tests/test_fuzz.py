@@ -18,7 +18,8 @@ from hypothesis import strategies as st
 import rolldesign as rd
 from rolldesign.cli import main
 from rolldesign.optimization import load_study
-from rolldesign.optimization.study import KNOWN_METRICS, variable_names
+from rolldesign.optimization.study import KNOWN_METRICS
+from rolldesign.optimization.variables import variable_names
 
 #: ROLLDESIGN_FUZZ_EXAMPLES=5000 for a long hunt; the default keeps the suite fast.
 SETTINGS = settings(

@@ -3,6 +3,7 @@ metrics are identical bit for bit."""
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -81,3 +82,81 @@ def test_save_errors_are_one_line(tmp_path):
     with pytest.raises(rd.InputError, match=r"save: design = 3: expected a Design"):
         rd.save(tmp_path / "c.toml", vehicle, 3)
     assert sorted(p.name for p in tmp_path.iterdir()) == []  # nothing half-written
+
+
+def test_optimize_out_writes_a_car_file_that_reproduces_result_json_exactly(tmp_path, capsys):
+    from conftest import STUDIES
+
+    from rolldesign.cli import main
+
+    study = STUDIES / "transient_roll_damping.toml"  # varies roll damping (a vehicle field) too
+    out = tmp_path / "out"
+    assert main(["optimize", str(study), "--out", str(out)]) == 0
+    capsys.readouterr()
+    data = json.loads((out / "result.json").read_text())
+    vehicle, design = rd.load(out / "car.toml")
+    assert design.to_dict() == data["design"]
+    assert vehicle.roll_damping == data["roll_damping"]
+    speed, a_y = data["metrics"]["speed"], data["metrics"]["lateral_acceleration"]
+    again = rd.evaluate(vehicle, design, speed, a_y)
+    after = data["metrics"]["after"]
+    assert after.keys() == again.keys()
+    for name, value in after.items():  # JSON holds the shortest repr: the same double
+        assert (value is None and math.isnan(again[name])) or value == again[name], name
+    # the commands that take a car accept it
+    assert main(["evaluate", str(out / "car.toml"), "--speed", "100 km/h"]) == 0
+    assert main(["response", str(out / "car.toml"), "--speed", "100 km/h"]) == 0
+    assert main(["handling", str(out / "car.toml"), "--speed", "100 km/h", "--out", str(tmp_path / "h")]) == 0
+    assert main(["check", str(study), "--design", str(out / "car.toml")]) in (0, 1)
+    text = capsys.readouterr().out
+    assert "PASSED" in text or "FAILED" in text
+
+
+def test_result_and_sweep_export_to_csv_with_names_and_units(tmp_path, capsys):
+    import csv
+
+    from conftest import STUDIES
+
+    from rolldesign.cli import main
+    from rolldesign.optimization import load_study, optimize
+
+    study = load_study(STUDIES / "laden_and_driver.toml")
+    result = optimize(study)
+    rows = list(csv.reader(result.to_csv(tmp_path / "result.csv").open()))
+    assert rows[0][:5] == ["kind", "name", "case", "speed [m/s]", "lateral_acceleration [m/s**2]"]
+    body = [dict(zip(rows[0], row)) for row in rows[1:]]
+    constraints = [r for r in body if r["kind"] == "constraint"]
+    assert [(r["case"], r["passed"]) for r in constraints] == [
+        ("driver", "true"),
+        ("laden", "true"),
+        ("driver", "true"),
+    ]
+    for row, c in zip(constraints, result.constraints):
+        assert float(row["after"]) == c.value and row["unit"] == "rad/(m/s**2)"
+    variables = {r["name"]: r for r in body if r["kind"] == "variable"}
+    assert float(variables["roll_stiffness_total"]["after"]) == result.design.roll_stiffness_total
+    assert main(["optimize", str(STUDIES / "laden_and_driver.toml"), "--csv", str(tmp_path / "cli.csv")]) == 0
+    capsys.readouterr()
+    assert (tmp_path / "cli.csv").read_text() == (tmp_path / "result.csv").read_text()
+
+    vehicle, design = rd.load(SEDAN)
+    grid = {"roll_steer_rear": [0.0, 0.05, 0.1], "roll_centre_height_front": [0.05, 0.1]}
+    swept = rd.sweep(vehicle, design, "100 km/h", grid, metrics=["understeer_gradient", "roll_gradient"])
+    rows = list(csv.reader(swept.to_csv(tmp_path / "sweep.csv").open()))
+    assert rows[0] == [
+        "roll_steer_rear [rad/rad]",
+        "roll_centre_height_front [m]",
+        "speed [m/s]",
+        "lateral_acceleration [m/s**2]",
+        "understeer_gradient [rad/(m/s**2)]",
+        "roll_gradient [rad/(m/s**2)]",
+        "roll_stable",
+    ]
+    assert len(rows) == 1 + 6
+    for row in rows[1:]:
+        point = design.replace(roll_steer_rear=float(row[0]), roll_centre_height_front=float(row[1]))
+        metrics = rd.evaluate(vehicle, point, float(row[2]))
+        assert float(row[4]) == pytest.approx(metrics["understeer_gradient"], rel=1e-12)
+        assert row[6] == "true"
+    with pytest.raises(rd.InputError, match="does not exist"):
+        swept.to_csv(tmp_path / "nowhere" / "s.csv")

@@ -13,8 +13,9 @@
 
 from .result import ConstraintResult, Result, TargetResult
 from .solve import optimize, optimize_many
-from .study import Constraint, Objective, Study, Target, Variable
+from .study import Constraint, Objective, Study, Target
 from .study_file import load_study
+from .variables import Variable
 
 __all__ = [
     "Constraint",

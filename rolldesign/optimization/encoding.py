@@ -19,7 +19,8 @@ from ..params import Design, Vehicle
 from .case_reads import case_index, case_of, objective_cases
 from .problem import Problem, Structure
 from .reevaluation import DEFAULT_SPEED, baseline_read
-from .study import VEHICLE_VARIABLES, OperatingPoint, Study, baseline_value
+from .study import OperatingPoint, Study
+from .variables import VEHICLE_VARIABLES, baseline_value
 
 if TYPE_CHECKING:
     from .result import Result

@@ -9,7 +9,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from ..report import display_value  # noqa: E402
 from .result import Result  # noqa: E402
-from .study import Study, variable_units  # noqa: E402
+from .study import Study  # noqa: E402
+from .variables import variable_units  # noqa: E402
 
 
 def design_change_figure(study: Study, result: Result):

@@ -20,7 +20,7 @@ from ..model.compiled import compiled_model
 from ..model.registry import MODE_METRICS, RESPONSE_METRICS
 from ..output import silenced_output
 from ..params import Design, Vehicle
-from .study import DERIVED_VARIABLES, VEHICLE_VARIABLES
+from .variables import DERIVED_VARIABLES, VEHICLE_VARIABLES
 
 #: Guard: K_phi' >= ROLL_STABILITY_MARGIN * K_phi keeps the optimiser away from roll instability.
 ROLL_STABILITY_MARGIN = 0.05

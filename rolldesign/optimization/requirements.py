@@ -24,8 +24,9 @@ from .encoding import scale_of
 from .feasibility import CONSTRAINT_TOLERANCE
 from .reevaluation import metric_at
 from .result import Result
-from .study import DEFAULT_TOLERANCE, STUDY_CAR, VEHICLE_VARIABLES, Constraint, OperatingPoint, Study, Target
+from .study import DEFAULT_TOLERANCE, STUDY_CAR, Constraint, OperatingPoint, Study, Target
 from .study_file import load_study
+from .variables import VEHICLE_VARIABLES
 
 
 @dataclass(frozen=True)
@@ -158,9 +159,10 @@ def _constraint_row(study: Study, vehicle: Vehicle, design: Design, c: Constrain
 
 
 def _design_from_file(study: Study, path: str | Path) -> tuple[Vehicle, Design]:
-    """The design of a car file (e.g. an ``optimize --out`` car.toml) or of a file with only
-    ``[design]``; from its ``[vehicle]`` only the fields the study varies (roll damping) are taken."""
-    from ..files import build, car_of
+    """The design of a car file (e.g. an ``optimize --out`` car.toml), or the baseline changed by the
+    keys of a file with only ``[design]``; from a ``[vehicle]`` only the fields the study varies (roll
+    damping) are taken."""
+    from ..files import car_of, overridden
 
     data = read_toml(path)
     vehicle = study.vehicle
@@ -172,7 +174,7 @@ def _design_from_file(study: Study, path: str | Path) -> tuple[Vehicle, Design]:
     if "design" not in data:
         raise InputError(f"{path}: missing table [design]")
     try:
-        return vehicle, build(Design, data["design"], "design")
+        return overridden(vehicle, study.design, {"design": data["design"]})  # changes to the baseline
     except InputError as exc:
         raise InputError(f"{path}: {exc}") from None
 

@@ -10,7 +10,8 @@ from ..model.registry import metric_info
 from ..output import write_csv
 from ..params import Design, Vehicle
 from ..report import display_factor, display_value, finite_or_none, format_number, format_table, json_safe
-from .study import OperatingPoint, baseline_value, variable_units
+from .study import OperatingPoint
+from .variables import baseline_value, variable_units
 
 #: IPOPT return statuses of a converged solve (any other status leaves the last iterate).
 CONVERGED_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")

@@ -10,7 +10,8 @@ from typing import Any
 from ..errors import InputError
 from ..files import car_of, check_keys, read_toml
 from ..loadcase import load_case
-from .study import Constraint, Objective, Study, Target, Variable
+from .study import Constraint, Objective, Study, Target
+from .variables import Variable
 
 
 def _table(value: Any, where: str) -> Mapping[str, Any]:
