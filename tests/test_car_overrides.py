@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 from conftest import SEDAN, SEDAN_TYRES
-from rolldesign.optimize import load_study
+from rolldesign.optimization import load_study
 
 import rolldesign as rd
 

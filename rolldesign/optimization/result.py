@@ -236,7 +236,12 @@ class Result:
             "notes": list(self.notes),
             "requirement_sensitivities": [r.to_dict() for r in self.requirement_sensitivities],
             "target_gradients": [
-                {"target": self.targets[i].metric, "variable": name, "derivative": finite_or_none(value)}
+                {
+                    "target": self.targets[i].metric,
+                    "case": self.targets[i].case,
+                    "variable": name,
+                    "derivative": finite_or_none(value),
+                }
                 for i, name, value in self.target_gradients
             ],
             "iterations": self.iterations,
@@ -339,7 +344,7 @@ class Result:
                 shown = value * display_factor(info.unit, info.display) / display_factor(unit, display)
                 rows.append(
                     (
-                        target.metric,
+                        target.metric + (f" ({target.case})" if target.case else ""),
                         OperatingPoint(target.speed, target.lateral_acceleration).label(),
                         name,
                         format_number(shown),
