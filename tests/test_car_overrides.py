@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import pytest
 from conftest import SEDAN, SEDAN_TYRES
-from rolldesign.optimization import load_study
 
 import rolldesign as rd
+from rolldesign.optimization import load_study
 
 STUDY_TAIL = """
 [variables]
