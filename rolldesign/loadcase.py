@@ -93,10 +93,14 @@ def at_case_loads(study_car: Vehicle, case_car: Vehicle, stated: frozenset[str] 
     """``case_car`` with its load-sensitive tyres moved to its own static loads (11.7-11.10).
 
     ``stated`` lists the `Vehicle` fields the case gave explicitly: those are kept as given.
-    A car with the linear tyre (``tyre is None``) is returned unchanged.
+    A car with the linear tyre (``tyre is None``), or with a tyre kind that is not written relative
+    to the static load, is returned unchanged.
     """
-    if study_car.tyre is None or case_car.tyre is None:
-        return case_car
+    if not all(
+        isinstance(car.tyre, TyreModel) and isinstance(car.tyre.front, Tyre) and isinstance(car.tyre.rear, Tyre)
+        for car in (study_car, case_car)
+    ):
+        return case_car  # the linear tyre (or a tyre written in absolute loads): nothing to move
     changes: dict[str, Any] = {}
     tyres = {}
     for axle, load, new_load in zip(("front", "rear"), static_tyre_loads(study_car), static_tyre_loads(case_car)):
