@@ -57,7 +57,7 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
     written = []
     if folder is not None:
         from .carfile import save
-        from .optimization.figures import design_change_figure
+        from .plots.optimum import design_change_figure
 
         written.append(write_json(folder / "result.json", data))
         title = f"{study.name}: the study's car with the design optimize returned ({result.design_status})"
