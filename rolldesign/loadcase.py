@@ -3,7 +3,8 @@
 An input layer between the files and the model: a ``[[case]]`` table of a study names the case and
 changes the study's car by
 
-- overrides of any `Vehicle` field (``mass = "1850 kg"``, ``cg_to_front_axle = "1.25 m"``), or
+- overrides of any `Vehicle` field (``mass = "1850 kg"``, ``cg_to_front_axle = "1.25 m"``; a ``mass``
+  without ``sprung_mass`` moves the sprung mass by the same amount: what is added is sprung), or
 - a ``payload = [{ mass = ..., x = ..., z = ... }]`` of point masses (`rolldesign.payload`, section 11;
   not together with overrides of the fields a payload sets), and/or
 - a ``[case.tyre]`` table overriding keys of the study's tyre.
@@ -35,6 +36,7 @@ from .errors import InputError, suggest
 from .files import build_tyres, check_keys
 from .params import Design, Tyre, TyreModel, Vehicle
 from .payload import LADEN_FIELDS, PointMass, laden, payload_from_toml
+from .units import to_si
 
 #: Keys of a ``[[case]]`` table besides the `Vehicle` fields.
 CASE_KEYS = ("name", "payload", "tyre")
@@ -171,6 +173,10 @@ def load_case(
             )
         payload = payload_from_toml(table["payload"], f"{label}: payload")
         car = laden(vehicle, design, payload)
+    if "mass" in overrides and "sprung_mass" not in overrides:
+        # mass added (or removed) is sprung, as a payload's: m_S moves with m (theory 11.1, and 12.14)
+        added = to_si(overrides["mass"], "kg", f"{label}: mass") - vehicle.mass
+        overrides = {**overrides, "sprung_mass": vehicle.sprung_mass + added}
     try:
         if overrides:
             car = car.replace(**overrides)
@@ -179,7 +185,7 @@ def load_case(
             moved = moved.replace(tyre=build_tyres(table["tyre"], moved.tyre))
     except InputError as exc:
         raise InputError(f"{label}: {exc}") from None
-    changes = {key: getattr(moved, key) for key in overrides}
+    changes = {key: getattr(moved, key) for key in overrides if key in table}
     return LoadCase(name, moved, payload, changes)
 
 

@@ -60,7 +60,9 @@ def test_the_moved_tyre_has_the_same_curves(new_load):
 def test_overrides_stated_by_the_case_are_kept_and_linear_tyres_do_not_move():
     vehicle, design = rd.load(SEDAN_TYRES)
     case = load_case({"name": "heavy", "mass": "1700 kg", "cornering_stiffness_rear": "70 kN/rad"}, vehicle, design)
-    assert case.vehicle.mass == 1700.0 and case.vehicle.sprung_mass == vehicle.sprung_mass
+    assert case.vehicle.mass == 1700.0 and case.vehicle.sprung_mass == vehicle.sprung_mass + 200.0  # added: sprung
+    both = load_case({"name": "b", "mass": "1700 kg", "sprung_mass": "1400 kg"}, vehicle, design).vehicle
+    assert both.sprung_mass == 1400.0  # stated: kept
     assert case.vehicle.cornering_stiffness_rear == 70e3  # stated: the case's own value at its load
     assert case.vehicle.cornering_stiffness_front != vehicle.cornering_stiffness_front  # moved along the curve
     linear, design = rd.load(SEDAN)
