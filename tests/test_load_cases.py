@@ -62,7 +62,8 @@ def test_each_single_case_optimum_violates_the_other_case_and_together_both_hold
     data = json.loads(json.dumps(both.to_dict(timing=False)))
     assert {c["case"] for c in data["constraints"]} == {"driver", "laden"}
     assert all(c["passed"] and "margin" in c for c in data["constraints"])
-    assert "laden" in both.report() and "case" in both.report()
+    assert "laden" in both.report() and "case" in both.report() and "Load cases" in both.report()
+    assert data["cases"]["laden"]["mass"] == 1850.0 and data["cases"]["driver"] == rd.load(SEDAN)[0].to_dict()
 
 
 def test_worst_case_minimises_the_largest_case_error_in_epigraph_form():

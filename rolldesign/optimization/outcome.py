@@ -125,6 +125,7 @@ def result_of(
         notes=tuple(notes),
         requirement_sensitivities=requirement_sensitivities(study, problem, numbers, run) if success else (),
         target_gradients=target_gradients(study, problem, numbers, z),
+        cases=tuple((case.name, study.vehicle_of(case.name, vehicle)) for case in study.cases),
     )
 
 

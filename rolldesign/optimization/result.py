@@ -10,6 +10,7 @@ from ..model.registry import metric_info
 from ..output import write_csv
 from ..params import Design, Vehicle
 from ..report import display_factor, display_value, finite_or_none, format_number, format_table, json_safe
+from .result_tables import CSV_HEADER, cases_table, csv_rows
 from .study import OperatingPoint
 from .variables import baseline_value, variable_units
 
@@ -30,29 +31,6 @@ def _shown(metric: str, value: float | None) -> str:
 
 def _unit(metric: str) -> str:
     return metric_info(metric).display
-
-
-def _si_unit(metric: str) -> str:
-    return metric_info(metric).unit or "1"
-
-
-#: Columns of `Result.to_csv` (values SI; ``unit`` is the SI unit of each row's values).
-CSV_HEADER = (
-    "kind",
-    "name",
-    "case",
-    "speed [m/s]",
-    "lateral_acceleration [m/s**2]",
-    "requested",
-    "tolerance",
-    "min",
-    "max",
-    "before",
-    "after",
-    "margin",
-    "passed",
-    "unit",
-)
 
 
 @dataclass(frozen=True)
@@ -177,6 +155,8 @@ class Result:
     target_gradients: tuple[tuple[int, str, float], ...] = ()  # (target index, variable, d metric / d variable, SI)
     #: The solver whose answer this is: "ipopt", "sqpmethod" or "ipopt after sqpmethod (<its status>)".
     solver: str = "ipopt"
+    #: The load cases (name, that case's car with the returned design's varied fields); () without [[case]].
+    cases: tuple[tuple[str, Vehicle], ...] = ()
 
     def variable_value(self, name: str, which: str = "after") -> float:
         vehicle, design = (self.vehicle, self.design) if which == "after" else (self.baseline_vehicle, self.baseline)
@@ -244,6 +224,7 @@ class Result:
                 }
                 for i, name, value in self.target_gradients
             ],
+            "cases": {name: car.to_dict() for name, car in self.cases},
             "iterations": self.iterations,
             "solve_time": self.solve_time,
             "starts": self.starts,
@@ -257,24 +238,7 @@ class Result:
         """Write the result's tables as CSV (atomically): one row per target, constraint (per load case)
         and variable, SI values; the header names each column with its unit, and the ``unit`` column
         gives the SI unit of a row's values. Returns the path."""
-        rows = []
-        for t in self.targets:
-            rows.append(
-                ("target", t.metric, t.case, t.speed, t.lateral_acceleration, t.requested, t.tolerance, None, None,
-                 t.baseline, t.achieved, t.margin, t.passed, _si_unit(t.metric))
-            )  # fmt: skip
-        for c in self.constraints:
-            rows.append(
-                ("constraint", c.metric, c.case, c.speed, c.lateral_acceleration, None, None, c.min, c.max,
-                 c.baseline, c.value, c.margin, c.passed, _si_unit(c.metric))
-            )  # fmt: skip
-        for name in self.variables:
-            before, after = self.variable_value(name, "before"), self.variable_value(name)
-            rows.append(
-                ("variable", name, None, None, None, None, None, None, None, before, after, None, None,
-                 variable_units(name)[0] or "1")
-            )  # fmt: skip
-        return write_csv(path, CSV_HEADER, rows)
+        return write_csv(path, CSV_HEADER, csv_rows(self))
 
     def report(self) -> str:
         """A readable report in display units: outcome, targets, constraints, design before -> after."""
@@ -289,6 +253,8 @@ class Result:
         ]
         if self.message:
             lines.append(self.message)
+        if self.cases:
+            lines += ["", "Load cases", cases_table(self.cases)]
         if self.targets:
             cases = any(t.case for t in self.targets)
             rows = [
