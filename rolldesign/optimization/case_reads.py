@@ -4,22 +4,24 @@ applies to (`expanded`), so that the NLP, the re-evaluation and the reports have
 
 from __future__ import annotations
 
+import copy
+
 from .study import Constraint, Study, Target
+
+
+def _with_case(item: Target | Constraint | Study, **fields) -> Target | Constraint | Study:
+    """A copy of a validated frozen object with some fields set, not validated again (its checks, and
+    the warnings they may give, ran when it was built)."""
+    twin = copy.copy(item)
+    for name, value in fields.items():
+        object.__setattr__(twin, name, value)
+    return twin
 
 
 def _per_case(study: Study, item: Target | Constraint) -> list[Target | Constraint]:
     if not study.cases:  # the study's car is the only case: rows name no case
         return [item]
-    return [
-        item if item.cases == (name,) else item.__class__(**{**_fields(item), "cases": (name,)})
-        for name in study.case_names(item)
-    ]
-
-
-def _fields(item: Target | Constraint) -> dict:
-    import dataclasses
-
-    return {f.name: getattr(item, f.name) for f in dataclasses.fields(item)}
+    return [item if item.cases == (name,) else _with_case(item, cases=(name,)) for name in study.case_names(item)]
 
 
 def expanded(study: Study) -> Study:
@@ -31,7 +33,7 @@ def expanded(study: Study) -> Study:
     constraints = tuple(c for item in study.constraints for c in _per_case(study, item))
     if targets == study.targets and constraints == study.constraints:
         return study
-    return study.replace(targets=targets, constraints=constraints)
+    return _with_case(study, targets=targets, constraints=constraints)
 
 
 def case_index(study: Study, item: Target | Constraint) -> int:

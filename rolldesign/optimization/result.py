@@ -158,6 +158,11 @@ class Result:
     #: The load cases (name, that case's car with the returned design's varied fields); () without [[case]].
     cases: tuple[tuple[str, Vehicle], ...] = ()
 
+    @property
+    def car(self) -> tuple[Vehicle, Design]:
+        """(vehicle, design) of the returned design: the study's car with its varied fields."""
+        return self.vehicle, self.design
+
     def variable_value(self, name: str, which: str = "after") -> float:
         vehicle, design = (self.vehicle, self.design) if which == "after" else (self.baseline_vehicle, self.baseline)
         return baseline_value(name, vehicle, design)
