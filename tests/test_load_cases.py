@@ -146,3 +146,17 @@ change_weight = 1
         assert row.value == pytest.approx(value["understeer_gradient"], rel=1e-9)
         assert convert(row.value, *DEG_PER_G) >= 1.0 - 1e-6
     assert math.isfinite(result.objective)
+
+
+def test_requirements_are_read_per_case_without_being_validated_again():
+    import warnings
+
+    study = load_study(STUDY)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        one = study.replace(constraints=(rd.Constraint("roll_gradient", max="4.5 deg/g", speed="100 km/h"),))
+        assert len(caught) == 1  # the speed a steady-state metric ignores: said once, where it is written
+        result = optimize(one)
+        rd.check(one)
+    assert len(caught) == 1
+    assert [c.case for c in result.constraints] == ["driver", "laden"]
