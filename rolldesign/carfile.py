@@ -11,6 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .errors import InputError
+from .mf_coefficients import MagicFormulaTyres
 from .output import write_atomic
 from .params import Design, Tyre, TyreModel, Vehicle
 from .units import convert
@@ -63,6 +64,8 @@ def car_toml(vehicle: Vehicle, design: Design, title: str | None = None) -> str:
             raise InputError(f"save: {name} = {obj!r}: expected a {cls.__name__}")
         if obj.shape:
             raise InputError(f"save: {name} has array fields (shape {obj.shape}): expected one car (plain floats)")
+    if isinstance(vehicle.tyre, MagicFormulaTyres):
+        raise InputError("save: the car has Magic Formula (.tir) tyres, which a car file cannot hold yet")
     lines = []
     if title:
         lines += [f"# {line}" if line else "#" for line in title.splitlines()]

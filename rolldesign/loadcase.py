@@ -34,8 +34,10 @@ from typing import Any
 
 from .errors import InputError, suggest
 from .files import build_tyres, check_keys
+from .mf_coefficients import MagicFormulaTyres
 from .params import Design, Tyre, TyreModel, Vehicle
 from .payload import LADEN_FIELDS, PointMass, laden, payload_from_toml
+from .tyre_input import tyre_stiffnesses
 from .units import to_si
 
 #: Keys of a ``[[case]]`` table besides the `Vehicle` fields.
@@ -95,14 +97,18 @@ def at_case_loads(study_car: Vehicle, case_car: Vehicle, stated: frozenset[str] 
     """``case_car`` with its load-sensitive tyres moved to its own static loads (11.7-11.10).
 
     ``stated`` lists the `Vehicle` fields the case gave explicitly: those are kept as given.
-    A car with the linear tyre (``tyre is None``), or with a tyre kind that is not written relative
-    to the static load, is returned unchanged.
+    A Magic Formula car (``.tir`` tyres, written in absolute loads) gets the K, K_c of its tyres at its
+    static loads (`rolldesign.tyre_input.tyre_stiffnesses`); a car with the linear tyre (``tyre is
+    None``) is returned unchanged.
     """
+    if isinstance(case_car.tyre, MagicFormulaTyres):  # written in absolute loads: read K, K_c at the case's
+        moved = tyre_stiffnesses(case_car, case_car.tyre)
+        return case_car.replace(**{name: value for name, value in moved.items() if name not in stated})
     if not all(
         isinstance(car.tyre, TyreModel) and isinstance(car.tyre.front, Tyre) and isinstance(car.tyre.rear, Tyre)
         for car in (study_car, case_car)
     ):
-        return case_car  # the linear tyre (or a tyre written in absolute loads): nothing to move
+        return case_car  # the linear tyre: nothing to move
     changes: dict[str, Any] = {}
     tyres = {}
     for axle, load, new_load in zip(("front", "rear"), static_tyre_loads(study_car), static_tyre_loads(case_car)):

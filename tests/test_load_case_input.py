@@ -97,3 +97,25 @@ def test_bad_cases_are_one_line_errors(table, message):
     vehicle, design = rd.load(SEDAN_TYRES)
     with pytest.raises(rd.InputError, match=message):
         load_case(table, vehicle, design)
+
+
+def test_magic_formula_cases_read_their_stiffnesses_at_their_own_loads(tmp_path):
+    from conftest import EXAMPLES
+
+    from rolldesign.model.magic_formula import stiffnesses
+    from rolldesign.tyre_input import linear_car, read_tyre_files
+
+    linear, design = rd.load(SEDAN)
+    tyres = read_tyre_files({"file": (EXAMPLES / "passenger_205_55R16.tir").as_posix()})
+    vehicle = linear_car(linear.replace(tyre=tyres))
+    case = load_case({"name": "laden", "payload": [BOOT]}, vehicle, design).vehicle
+    front, rear = static_tyre_loads(case)
+    assert (case.cornering_stiffness_front, case.camber_stiffness_front) == stiffnesses(case.tyre.front, front)
+    assert (case.cornering_stiffness_rear, case.camber_stiffness_rear) == stiffnesses(case.tyre.rear, rear)
+    assert case.cornering_stiffness_rear > vehicle.cornering_stiffness_rear  # the heavier rear
+    stated = load_case({"name": "k", "payload": [BOOT], "cornering_stiffness_rear": 70e3}, vehicle, design).vehicle
+    assert (
+        stated.cornering_stiffness_rear == 70e3 and stated.cornering_stiffness_front == case.cornering_stiffness_front
+    )
+    with pytest.raises(rd.InputError, match=r"save: the car has Magic Formula \(.tir\) tyres"):
+        rd.save(tmp_path / "mf.toml", vehicle, design)
