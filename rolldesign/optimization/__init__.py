@@ -1,6 +1,7 @@
 """Design optimisation, in the order a study goes through it (docs/architecture.md):
 
-- `study`: the study (variables, targets, constraints, objective; `load_study` reads a TOML file);
+- `study`: the study (variables, targets, constraints, objective; `hardware_variables`: suspension
+  hardware as variables); `study_file`: `load_study` reads a TOML file;
 - `problem`: the NLP, built symbolically once per structure from the compiled model;
   `encoding`: the study's numbers as its parameter vector and bounds, and a solution decoded;
 - `solve`: `optimize` / `optimize_many` (`starts`: multi-start points, `solvers`: one IPOPT/SQP call,

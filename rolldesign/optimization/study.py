@@ -18,7 +18,9 @@ from ..model.compiled import registry, tyre_kind
 from ..model.registry import METRICS, TYRE_METRICS, metric_info
 from ..params import Design, Vehicle
 from ..plausibility import warn_if_implausible
+from ..suspension import Suspension
 from ..units import convert, shown, to_si
+from . import hardware_variables
 from .variables import VEHICLE_VARIABLES, Variable, baseline_value, variable_units
 
 #: Every metric name of every tyre model kind (a study checks its car's kind in `Study`).
@@ -254,6 +256,8 @@ class Study:
     constraints: tuple[Constraint, ...] = ()
     objective: Objective = Objective()
     name: str = "study"
+    #: The car's suspension hardware (theory section 12), whose quantities may be variables.
+    suspension: Suspension | None = None
     cases: tuple[LoadCase, ...] = ()
 
     def __post_init__(self) -> None:
@@ -276,6 +280,8 @@ class Study:
             if wrong is not None:
                 raise InputError(f"study.{name}: expected {cls.__name__} items, got {type(wrong).__name__} {wrong!r}")
             object.__setattr__(self, name, items)
+        if self.suspension is not None and not isinstance(self.suspension, Suspension):
+            raise InputError(f"study.suspension: expected a Suspension or None, got {type(self.suspension).__name__}")
         names = [v.name for v in self.variables]
         if not names:
             raise InputError("variables: the study varies nothing; list at least one design quantity")
@@ -288,9 +294,11 @@ class Study:
                 f"variables: {sorted(derived)[0]!r} and {sorted(direct)[0]!r} both set the roll stiffnesses; "
                 "use either front/rear or total/split"
             )
+        hardware_variables.check_study(self.variables, self.vehicle, self.design, self.suspension)
         self._check_cases(names)
         for variable in self.variables:
-            _warn_baseline_outside(variable, baseline_value(variable.name, self.vehicle, self.design))
+            value = baseline_value(variable.name, self.vehicle, self.design, self.suspension)
+            _warn_baseline_outside(variable, value)
         available = registry(tyre_kind(self.vehicle))
         for item in (*self.targets, *self.constraints, self.objective):
             if item.metric is not None and item.metric not in available:

@@ -8,8 +8,9 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from ..files import car_of, check_keys, read_toml
+from ..files import car_and_suspension_of, check_keys, read_toml
 from ..loadcase import load_case
+from . import hardware_variables
 from .study import Constraint, Objective, Study, Target
 from .variables import Variable
 
@@ -56,10 +57,10 @@ def _with_cases(item: Mapping[str, Any], where: str) -> dict[str, Any]:
 
 def study_from_dict(data: Mapping[str, Any], source: str = "study", base: Path | None = None) -> Study:
     """Build a `Study` from parsed TOML (see `load_study`)."""
-    vehicle, design = car_of(data, source, base)  # its errors name their file already
+    vehicle, design, suspension = car_and_suspension_of(data, source, base)  # its errors name their file already
     try:
         variables = []
-        for name, bounds in _table(data.get("variables", {}), "[variables]").items():
+        for name, bounds in hardware_variables.flattened(_table(data.get("variables", {}), "[variables]")).items():
             if not (isinstance(bounds, list) and len(bounds) == 2):
                 raise InputError(f"variables.{name} = {bounds!r}: expected [lower, upper]")
             variables.append(Variable(name, *bounds))
@@ -90,6 +91,7 @@ def study_from_dict(data: Mapping[str, Any], source: str = "study", base: Path |
             tuple(constraints),
             objective,
             name=Path(source).stem,
+            suspension=suspension,
             cases=tuple(cases),
         )
     except InputError as exc:
