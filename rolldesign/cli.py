@@ -15,15 +15,11 @@ import sys
 import warnings
 from collections.abc import Sequence
 
+from .cli_arguments import MAX_POINTS, _Parser, _quantity, _whole_number
 from .errors import InputError, RolldesignError, RolldesignWarning, one_line
 
 # The model (CasADi, pint, matplotlib) is imported when the parser is built and the commands run,
 # inside `main`'s error handling, so a Ctrl-C while it loads exits 130 with one line like any other.
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str):  # one line, exit 2
-        self.exit(2, f"{self.prog}: error: {message}\n")
 
 
 def _cmd_evaluate(args: argparse.Namespace) -> int:
@@ -175,33 +171,15 @@ def _cmd_handling(args: argparse.Namespace) -> int:
     return 0
 
 
-#: Most a_y values a handling diagram may have (each is a steady-state solve).
-MAX_POINTS = 100_000
+def _cmd_tyre(args: argparse.Namespace) -> int:
+    from .analysis.tyre_data import tyre_report
+    from .plots.tyre import save_tyre_figure
 
-
-def _whole_number(minimum: int, maximum: int | None = None):
-    """An argparse type: a whole number in [minimum, maximum], with a one-line message otherwise."""
-
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-        if value < minimum:
-            raise argparse.ArgumentTypeError(f"{value} must be at least {minimum}")
-        if maximum is not None and value > maximum:
-            raise argparse.ArgumentTypeError(f"{value} must be at most {maximum}")
-        return value
-
-    return parse
-
-
-def _quantity(text: str) -> float | str:
-    """A command-line value: a plain number (SI) or a unit string."""
-    try:
-        return float(text)
-    except ValueError:
-        return text
+    curves, text = tyre_report(args.file, args.loads)
+    print(text)
+    if args.out:
+        print(f"wrote {save_tyre_figure(curves, args.out)}")
+    return 0
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -301,6 +279,12 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"number of a_y values (default {DEFAULT_POINTS})",
     )
     hd.set_defaults(run=_cmd_handling)
+
+    ty = commands.add_parser("tyre", parents=[debug], help="a .tir tyre: stiffness and friction by load, F_y curves")
+    ty.add_argument("file", help="Magic Formula tyre property file (.tir: MF 5.2 / PAC2002, MF 6.1 / 6.2; SI)")
+    ty.add_argument("--out", metavar="DIR", help="write tyre.png (F_y against slip at each load) to DIR")
+    ty.add_argument("--loads", nargs="+", type=_quantity, metavar="LOAD", help="N or '4 kN' (default: 0.5-1.5 FNOMIN)")
+    ty.set_defaults(run=_cmd_tyre)
     return parser
 
 

@@ -2,44 +2,22 @@
 
 from __future__ import annotations
 
-import os
-import re
-import tomllib
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any, TypeVar
 
-from .errors import InputError, suggest
+from .errors import InputError
+from .mf_coefficients import MagicFormulaTyres
 from .params import Design, Tyre, TyreModel, Vehicle, checked_value, is_required
 from .plausibility import check_fields
 from .suspension import DERIVED, Suspension, suspension_from_table
+from .toml_files import KNOWN_TABLES, check_keys, read_toml  # noqa: F401 (the file layer's names)
+from .tyre_input import complete_vehicle, is_file_table, read_tyre_files, with_tyre_stiffnesses
 
 T = TypeVar("T", Vehicle, Design)
 
-#: Top-level tables a rolldesign file may hold; a study adds its own to this set.
-KNOWN_TABLES = {
-    "car",
-    "vehicle",
-    "design",
-    "tyre",
-    "suspension",
-    "variables",
-    "case",
-    "target",
-    "constraint",
-    "objective",
-}
-
 #: Tolerance on ``sprung_mass`` against mass - unsprung masses (12.14) [kg]: rounding to the kilogram.
 SPRUNG_MASS_ROUNDING = 0.5
-
-
-def check_keys(table: Mapping[str, Any], valid: Iterable[str], where: str) -> None:
-    """Reject any key of ``table`` that is not in ``valid``, suggesting the nearest one."""
-    valid = list(valid)
-    for key in table:
-        if key not in valid:
-            raise InputError(f"{where}: unknown key {key!r}{suggest(key, valid)}")
 
 
 def build(cls: type[T], table: Any, where: str) -> T:
@@ -116,88 +94,37 @@ def build_tyres(table: Any, base: TyreModel | None = None) -> TyreModel:
     return TyreModel(**axles)
 
 
-_TOML_POSITION = re.compile(r"\s*\(at line (\d+), column (\d+)\)\s*$")
-_TOML_AT_END = re.compile(r"\s*\(at end of document\)\s*$")
-
-
-def _toml_error(path: Path, text: str, exc: tomllib.TOMLDecodeError) -> InputError:
-    """``file:line:column: not valid TOML: <what tomllib says>`` (the position moved to the front)."""
-    message = str(exc)
-    position = _TOML_POSITION.search(message)
-    if position:
-        line, column = position.groups()
-        message = message[: position.start()]
-    else:
-        at_end = _TOML_AT_END.search(message)
-        if at_end:
-            message = message[: at_end.start()] + " at the end of the file"
-        line, column = str(max(text.count("\n") + (not text.endswith("\n")), 1)), None
-    where = f"{path}:{line}" + (f":{column}" if column else "")
-    return InputError(f"{where}: not valid TOML: {' '.join(message.split())}")
-
-
-def read_toml(path: str | Path) -> dict[str, Any]:
-    """Parse a TOML file.
-
-    Raises
-    ------
-    InputError
-        One line naming the file: missing file, a folder, unreadable, not UTF-8, empty, or a syntax
-        error (``file:line:column: not valid TOML: ...``).
-    """
-    if isinstance(path, bool) or not isinstance(path, (str, os.PathLike)):
-        raise InputError(f"path = {path!r}: expected the path of a TOML file (a string)")
-    path = Path(path)
-    try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        resolved = path.resolve()
-        shown = "" if str(resolved) == str(path) else f" ({resolved})"
-        raise InputError(f"{path}: no such file{shown}") from None
-    except IsADirectoryError:
-        raise InputError(f"{path}: is a directory, expected a TOML file") from None
-    except OSError as exc:
-        raise InputError(f"{path}: cannot read the file ({exc.strerror or exc})") from None
-    except ValueError:  # e.g. a NUL character: no file can have that name
-        raise InputError(f"{str(path)!r}: not a usable file name") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = raw[: exc.start].count(b"\n") + 1
-        raise InputError(
-            f"{path}:{line}: byte 0x{raw[exc.start]:02x} is not UTF-8 text: expected a TOML file (UTF-8)"
-        ) from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise _toml_error(path, text, exc) from None
-    if not data:
-        raise InputError(f"{path}: the file is empty: expected [vehicle] and [design] tables (or car = ...)")
-    check_keys(data, KNOWN_TABLES, str(path))
-    return data
-
-
 def vehicle_and_design(data: Mapping[str, Any], source: str) -> tuple[Vehicle, Design]:
     """The `Vehicle` and `Design` of a parsed file (both tables are required; ``[tyre]`` is optional)."""
     vehicle, design, _ = car_parts(data, source)
     return vehicle, design
 
 
-def car_parts(data: Mapping[str, Any], source: str) -> tuple[Vehicle, Design, Suspension | None]:
+def car_parts(
+    data: Mapping[str, Any], source: str, base: Path | None = None
+) -> tuple[Vehicle, Design, Suspension | None]:
     """`Vehicle`, `Design` and `Suspension` (None without ``[suspension]``) of a parsed file.
 
     An axle's hardware (theory section 12) determines some of its roll parameters, which ``[design]``
     may then not also give; the unsprung masses go into the vehicle and ``sprung_mass`` follows from
-    (12.14) (if it is also given it must agree to within `SPRUNG_MASS_ROUNDING`).
+    (12.14) (if it is also given it must agree to within `SPRUNG_MASS_ROUNDING`). A ``[tyre]`` table
+    with ``file = ...`` (paths relative to ``base``) gives Magic Formula tyres, whose stiffnesses at the
+    static loads are the vehicle's (`rolldesign.tyre_input`).
     """
     for table in ("vehicle", "design"):
         if table not in data:
             raise InputError(f"{source}: missing table [{table}]")
     try:
         suspension = suspension_from_table(data["suspension"]) if "suspension" in data else None
-        vehicle = build(Vehicle, _vehicle_table(data["vehicle"], suspension), "vehicle")
+        table = _vehicle_table(data["vehicle"], suspension)
+        tyres = read_tyre_files(data["tyre"], base) if is_file_table(data.get("tyre")) else None
+        if tyres is not None and isinstance(table, Mapping):
+            table = with_tyre_stiffnesses(table, tyres, f"{source}: [vehicle]")
+        vehicle = build(Vehicle, table, "vehicle")
         warn_implausible(vehicle, f"{source}: vehicle")
-        if "tyre" in data:
+        if tyres is not None:
+            vehicle = vehicle.replace(tyre=tyres)
+        elif "tyre" in data:
             vehicle = vehicle.replace(tyre=build_tyres(data["tyre"]))
         design = build(Design, _design_table(data["design"], suspension, vehicle), "design")
         warn_implausible(design, f"{source}: design")
@@ -258,12 +185,16 @@ def check_not_derived(key: str, suspension: Suspension | None, where: str) -> No
         )
 
 
-def overridden(vehicle: Vehicle, design: Design, data: Mapping[str, Any]) -> tuple[Vehicle, Design]:
+def overridden(
+    vehicle: Vehicle, design: Design, data: Mapping[str, Any], base: Path | None = None
+) -> tuple[Vehicle, Design]:
     """``vehicle`` and ``design`` with the partial ``[vehicle]``, ``[tyre]`` and ``[design]`` tables of
     ``data`` applied (each key checked: an unknown one is an `InputError` naming the nearest).
 
     A ``[tyre]`` table overrides the car's tyres key by key (`build_tyres`); on a car without tyres it
-    must be complete, and makes the car load-sensitive.
+    must be complete, and makes the car load-sensitive; ``file = ...`` (relative to ``base``) puts the
+    car on Magic Formula tyres. A car on ``.tir`` tyres gets its stiffnesses from them again at its new
+    static loads (`rolldesign.tyre_input.complete_vehicle`).
     """
     changes: dict[str, dict[str, Any]] = {}
     for name, cls in (("vehicle", Vehicle), ("design", Design)):
@@ -273,17 +204,23 @@ def overridden(vehicle: Vehicle, design: Design, data: Mapping[str, Any]) -> tup
                 raise InputError(f"[{name}] must be a table of key = value pairs, got {table!r}")
             check_keys(table, cls.field_names(), f"[{name}]")
             changes[name] = dict(table)
-    if "tyre" in data:
+    if is_file_table(data.get("tyre")):
+        changes.setdefault("vehicle", {})["tyre"] = read_tyre_files(data["tyre"], base)
+    elif "tyre" in data:
+        if isinstance(vehicle.tyre, MagicFormulaTyres):
+            raise InputError("[tyre]: the car's tyres are .tir files: override them with file = ...")
         changes.setdefault("vehicle", {})["tyre"] = build_tyres(data["tyre"], vehicle.tyre)
     if "vehicle" in changes:
         vehicle = vehicle.replace(**changes["vehicle"])
+        if isinstance(vehicle.tyre, MagicFormulaTyres):
+            vehicle = complete_vehicle(vehicle, data.get("vehicle", {}), "[vehicle]")
     if "design" in changes:
         design = design.replace(**changes["design"])
     return vehicle, design
 
 
 def _overridden_with_hardware(
-    vehicle: Vehicle, design: Design, suspension: Suspension | None, data: Mapping[str, Any]
+    vehicle: Vehicle, design: Design, suspension: Suspension | None, data: Mapping[str, Any], base: Path | None = None
 ) -> tuple[Vehicle, Design]:
     """`overridden`, for a car whose hardware (theory section 12) sets some of its fields.
 
@@ -292,7 +229,7 @@ def _overridden_with_hardware(
     the hardware implies.
     """
     if suspension is None:
-        return overridden(vehicle, design, data)
+        return overridden(vehicle, design, data, base)
     table = data.get("design")
     if isinstance(table, Mapping):
         for key in table:
@@ -302,7 +239,7 @@ def _overridden_with_hardware(
     table = data.get("vehicle")
     if unsprung and isinstance(table, Mapping):
         data = {**data, "vehicle": _vehicle_table({"mass": vehicle.mass, **table}, suspension)}
-    vehicle, design = overridden(vehicle, design, data)
+    vehicle, design = overridden(vehicle, design, data, base)
     return vehicle, design.replace(**{key: float(value) for key, value in suspension.design_fields(vehicle).items()})
 
 
@@ -327,7 +264,7 @@ def car_and_suspension_of(
     Overrides next to ``car = ...`` may not change what the car's hardware determines.
     """
     if "car" not in data:
-        return car_parts(data, source)
+        return car_parts(data, source, base)
     if not isinstance(data["car"], str):
         raise InputError(f"{source}: car = {data['car']!r}: expected the path of a car file (a string)")
     car_path = Path(data["car"])
@@ -341,7 +278,7 @@ def car_and_suspension_of(
         raise InputError(f"{source}: car = {data['car']!r}: names a file that names this one (a loop of car = ...)")
     vehicle, design, suspension = car_and_suspension_of(car_data, str(car_path), car_path.parent, (*_within, resolved))
     try:
-        vehicle, design = _overridden_with_hardware(vehicle, design, suspension, data)
+        vehicle, design = _overridden_with_hardware(vehicle, design, suspension, data, base)
     except InputError as exc:
         raise InputError(f"{source}: {exc}") from None
     for name, obj in (("vehicle", vehicle), ("design", design)):  # what this file sets (the car file warned)

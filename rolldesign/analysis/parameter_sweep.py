@@ -15,8 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
-from ..files import suggest
+from ..errors import InputError, suggest
 from ..model.evaluation import evaluate
 from ..model.flags import FLAGS
 from ..model.guards import operating_point

@@ -91,7 +91,7 @@ class Structure:
         if any(name in MODE_METRICS or name in RESPONSE_METRICS for name in reads):
             guards += [("inertia", c) for c in range(self.cases)]
         guards += [("stable", i) for i, name in enumerate(reads) if name in RESPONSE_METRICS]
-        if self.kind == "load_sensitive":
+        if self.kind != "linear":
             guards += [("limit", i) for i in range(len(reads))]
         if self.worst_case:
             guards += [("epigraph", c) for c in range(self.cases)]
