@@ -16,7 +16,7 @@ import warnings
 from collections.abc import Sequence
 
 from .cli_arguments import MAX_POINTS, _Parser, _quantity, _whole_number
-from .errors import InputError, RolldesignError, RolldesignWarning, one_line
+from .errors import InputError, RolldesignError, one_line, show_warnings_on_one_line
 
 # The model (CasADi, pint, matplotlib) is imported when the parser is built and the commands run,
 # inside `main`'s error handling, so a Ctrl-C while it loads exits 130 with one line like any other.
@@ -48,24 +48,32 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
     study = load_study(path)
     folder = output_folder(args.out) if args.out else None
     result = optimize(
-        study, starts=args.starts, seed=args.seed, verbose=args.verbose, workers=args.workers, method=args.method
+        study,
+        starts=args.starts,
+        seed=args.seed,
+        verbose=args.verbose,
+        workers=args.workers,
+        method=args.method,
+        progress=False if args.quiet else None,  # a bar of the starts on a terminal
     )
     data = result.to_dict(timing=False)  # byte-identical output for the same study
     written = [result.to_csv(args.csv)] if args.csv else []
     if folder is not None:
         from .carfile import save
+        from .plots.comparison import save_comparison_figures
         from .plots.optimum import design_change_figure
 
         title = f"{study.name}: the study's car with the design optimize returned ({result.design_status})"
         written += [write_json(folder / "result.json", data), save(folder / "car.toml", *result.car, title=title)]
         written.append(save_figure(design_change_figure(study, result), folder / "design_change.png", dpi=120))
+        written += save_comparison_figures(result, folder)
     if args.json:
         print(json.dumps(data, indent=2, allow_nan=False))
     else:
         print(f"study: {path}")
         print(result.report())
         if written:
-            print(f"\nwrote {', '.join(map(str, written))}")
+            print(f"\nwrote {', '.join(str(path) for path in written)}")
     return 0 if result.success else 1
 
 
@@ -91,11 +99,13 @@ def _cmd_sensitivity(args: argparse.Namespace) -> int:
     result = sensitivity(vehicle, design, args.speed, metrics=metrics, lateral_acceleration=args.lateral_acceleration)
     if folder is not None:
         write_json(folder / "sensitivity.json", result.to_dict())
-        save_figure(result.figure(metrics, top=args.top), folder / "sensitivity.png", dpi=120)
+        save_figure(
+            result.figure(metrics, top=args.top, parameters=args.parameters), folder / "sensitivity.png", dpi=120
+        )
     if args.json:
         print(json.dumps(result.to_dict(), indent=2))
     else:
-        print("\n\n".join(result.table(m, args.top) for m in metrics))
+        print("\n\n".join(result.table(m, args.top, args.parameters) for m in metrics))
         if folder is not None:
             print(f"\nwrote {folder / 'sensitivity.json'} and {folder / 'sensitivity.png'}")
     return 0
@@ -195,7 +205,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"rolldesign {__version__}")
     parser.add_argument("--debug", action="store_true", help="show the traceback of any error (for bug reports)")
     parser.add_argument(
-        "--quiet", action="store_true", help="no warnings (implausible values, ignored study entries) on stderr"
+        "--quiet",
+        action="store_true",
+        help="no warnings (implausible values, ignored study entries) and no progress bar on stderr",
     )
     # `--debug` and `--quiet` are also accepted after the command; SUPPRESS keeps the global value when not given there
     debug = argparse.ArgumentParser(add_help=False)
@@ -252,6 +264,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     se.add_argument("--metrics", help=f"comma-separated metrics (default: {','.join(DEFAULT_SENSITIVITY_METRICS)})")
     se.add_argument("--top", type=_whole_number(1), default=12, help="rows per metric (default 12)")
+    se.add_argument(
+        "--parameters",
+        choices=("design", "vehicle", "all"),
+        default="design",
+        help="which parameters to rank: the roll design (default), the fixed vehicle, or all",
+    )
     se.add_argument("--json", action="store_true", help="all derivatives and elasticities as JSON (SI)")
     se.add_argument("--out", metavar="DIR", help="write sensitivity.json and sensitivity.png to DIR")
     se.set_defaults(run=_cmd_sensitivity)
@@ -306,8 +324,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     name = f"rolldesign {args.command}"
     try:
         with warnings.catch_warnings():
-            _show_warnings(name, quiet=args.quiet)
-            _check_speed(args)
+            show_warnings_on_one_line(name, quiet=args.quiet)
+            if getattr(args, "speed", None) is not None:
+                from .plausibility import warn_if_implausible_speed
+
+                warn_if_implausible_speed(args.speed, "--speed")
             return args.run(args)
     except RolldesignError as exc:
         if args.debug:
@@ -334,35 +355,6 @@ def main(argv: Sequence[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 1
-
-
-def _show_warnings(name: str, quiet: bool) -> None:
-    """Inside `warnings.catch_warnings`: each `RolldesignWarning` as one line on stderr (none if ``quiet``)."""
-    warnings.simplefilter("ignore" if quiet else "default", RolldesignWarning)
-    default = warnings.showwarning
-
-    def show(message, category, filename, lineno, file=None, line=None):
-        if issubclass(category, RolldesignWarning):
-            print(f"{name}: warning: {one_line(message)}", file=sys.stderr)
-        else:
-            default(message, category, filename, lineno, file, line)
-
-    warnings.showwarning = show
-
-
-def _check_speed(args: argparse.Namespace) -> None:
-    """A `PlausibilityWarning` for a ``--speed`` outside the road-car range (a bad one is the command's error)."""
-    if getattr(args, "speed", None) is None:
-        return
-    from .plausibility import warn_if_implausible
-    from .units import to_si
-
-    try:
-        speed = to_si(args.speed, "m/s", "--speed")
-    except InputError:
-        return
-    if speed > 0:  # not > 0 is the command's error
-        warn_if_implausible("speed", speed, "m/s", "--speed")
 
 
 def run() -> None:

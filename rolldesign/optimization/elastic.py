@@ -13,10 +13,20 @@ from .solvers import call_solver, snap
 def elastic_design(problem: Problem, numbers: Numbers, z0: np.ndarray) -> np.ndarray | None:
     """The design of least total (scaled) constraint violation; None if even that fails."""
     nc = problem.n_constraints
+    z0, lower, upper = numbers.bounds(z0)  # the variables no requirement depends on stay fixed
     x0 = np.concatenate([problem.full_start(z0, numbers.p), np.zeros(2 * nc)])
-    lbx, ubx = problem.x_bounds(2 * nc)
+    extra_lower, extra_upper = problem.x_bounds(2 * nc)  # (a worst-case bound, then the slacks)
+    n = len(lower)
     solver = problem.elastic_solver
-    out, _ = call_solver(solver, x0=x0, p=numbers.p, lbx=lbx, ubx=ubx, lbg=numbers.lbg, ubg=numbers.ubg)
+    out, _ = call_solver(
+        solver,
+        x0=x0,
+        p=numbers.p,
+        lbx=[*lower, *extra_lower[n:]],
+        ubx=[*upper, *extra_upper[n:]],
+        lbg=numbers.lbg,
+        ubg=numbers.ubg,
+    )
     if not solver.stats()["success"]:
         return None
     z = np.asarray(out["x"]).ravel()[: len(z0)]

@@ -11,6 +11,8 @@ from .case_reads import case_of
 from .elastic import elastic_design
 from .encoding import Numbers, decode, reads
 from .feasibility import CONSTRAINT_TOLERANCE, constraint_rows
+from .influence import no_effect_notes
+from .limits import beyond_limit
 from .messages import conflict_message, target_notes
 from .postoptimal import requirement_sensitivities, target_gradients
 from .problem import Problem
@@ -65,8 +67,11 @@ def result_of(
         for i, t in enumerate(study.targets)
     )
     success = run.converged and feasible
+    beyond = [] if success else beyond_limit(study, vehicle, design)
     if success:
         message = ""
+    elif beyond:
+        message = "; ".join(beyond)
     elif conflicts and elastic is not None:
         message = conflict_message(study, constraints, conflicts, z)
     elif run.status == "Invalid_Number_Detected" and iterate_feasible:
@@ -97,7 +102,7 @@ def result_of(
         message = f"IPOPT did not converge ({run.status}): the design shown is its last iterate, NOT an optimum"
     else:
         message = "IPOPT converged but a constraint fails on re-evaluation: the design is not feasible"
-    notes = target_notes(study, problem, numbers, z, targets)
+    notes = no_effect_notes(study, numbers.fixed) + target_notes(study, problem, numbers, z, targets)
     point = _report_point(study)
     before = _metrics_or_empty(study.vehicle, study.design, point)
     after = _metrics_or_empty(vehicle, design, point)

@@ -240,6 +240,8 @@ class Problem:
         self.target_jacobian = ca.Function(
             "target_jacobian", [z, P.vector], [ca.jacobian(ca.vertcat(*residuals), z) if residuals else ca.SX(0, n)]
         )
+        objective_read = [f - P["change_weight"] * ca.sumsqr(z - P["start"])] if structure.objective_metric else []
+        self._reads = ca.vertcat(*residuals, *g[:nc], *objective_read)  # every requirement, scaled
 
     def full_start(self, z0, p) -> list[float]:
         """The NLP's starting vector: the scaled design ``z0``, and for the worst case its bound t at the
@@ -298,6 +300,13 @@ class Problem:
             "ipopt.tol": 1e-10,
             "show_eval_warnings": False,
         }
+
+    @cached_property
+    def read_jacobian(self) -> ca.Function:
+        """(z, p) -> d(every scaled target residual, constraint and objective metric)/dz (built on first use:
+        `influence` needs it only for studies without a change penalty)."""
+        with deferred_interrupt():
+            return ca.Function("read_jacobian", [self.z, self.params.vector], [ca.jacobian(self._reads, self.z)])
 
     @cached_property
     def solver(self) -> ca.Function:

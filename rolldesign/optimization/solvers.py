@@ -77,7 +77,10 @@ def run_sqp(problem: Problem, numbers: Numbers, z0: np.ndarray) -> Solve:
 
 
 def _arguments(problem: Problem, numbers: Numbers, z0: np.ndarray) -> dict:
-    lbx, ubx = problem.x_bounds()
+    z0, lower, upper = numbers.bounds(z0)
+    extra_lower, extra_upper = problem.x_bounds()  # (a worst-case bound)
+    n = len(lower)
+    lbx, ubx = [*lower, *extra_lower[n:]], [*upper, *extra_upper[n:]]
     x0 = problem.full_start(z0, numbers.p)
     return {"x0": x0, "p": numbers.p, "lbx": lbx, "ubx": ubx, "lbg": numbers.lbg, "ubg": numbers.ubg}
 
