@@ -20,7 +20,7 @@ from ..suspension import is_hardware_variable
 from .case_reads import case_index, case_of, objective_cases
 from .influence import no_effect_variables
 from .problem import Problem, Structure
-from .reevaluation import DEFAULT_SPEED, baseline_read
+from .reevaluation import DEFAULT_SPEED, baseline_read, read_metrics
 from .study import OperatingPoint, Study
 from .variables import VEHICLE_VARIABLES, baseline_value
 
@@ -90,7 +90,10 @@ def numbers_of(study: Study, problem: Problem) -> Numbers:
     """The numbers of an `expanded` study for its built problem."""
     vehicle, design = study.vehicle, study.design
     items = reads(study)
-    baseline_reads = [baseline_read(study.vehicle_of(case), design, metric, point) for metric, point, case in items]
+    names = read_metrics(study)
+    baseline_reads = [
+        baseline_read(study.vehicle_of(case), design, metric, point, names) for metric, point, case in items
+    ]
     nt, nc = len(study.targets), len(study.constraints)
     lower = [v.lower for v in study.variables]
     upper = [v.upper for v in study.variables]
@@ -130,12 +133,19 @@ def decode(study: Study, problem: Problem, z: np.ndarray, numbers: Numbers) -> t
     """The car at a scaled decision vector: the study's vehicle with its varied fields (e.g. roll damping;
     every other field, its tyres included, exactly the study's) and the design. A load case's car is
     `Study.vehicle_of` (case, this vehicle)."""
+    key = (study, problem, numbers, np.asarray(z, dtype=float).tobytes())
+    if _LAST_DECODED and all(a is b for a, b in zip(_LAST_DECODED[0][:3], key[:3])) and _LAST_DECODED[0][3] == key[3]:
+        return _LAST_DECODED[1]
     vehicle_vec, design_vec = problem.car(z, numbers.p)
     values = dict(zip(Vehicle.field_names(), np.asarray(vehicle_vec).ravel().tolist()))
     varied = {v.name: values[v.name] for v in study.variables if v.name in VEHICLE_VARIABLES}
     vehicle = study.vehicle.replace(**varied) if varied else study.vehicle
     design = Design(**dict(zip(Design.field_names(), np.asarray(design_vec).ravel().tolist())))
+    _LAST_DECODED[:] = [key, (vehicle, design)]
     return vehicle, design
+
+
+_LAST_DECODED: list = []  # [(study, problem, numbers, z bytes), (vehicle, design)]: same objects, same z
 
 
 def scaled(study: Study, result: Result) -> np.ndarray:

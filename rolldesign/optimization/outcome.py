@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import RolldesignError
 from . import feasibility, hardware_variables
 from .case_reads import case_of
 from .elastic import elastic_design
@@ -16,7 +15,7 @@ from .limits import beyond_limit
 from .messages import conflict_message, target_notes
 from .postoptimal import requirement_sensitivities, target_gradients
 from .problem import Problem
-from .reevaluation import DEFAULT_SPEED, baseline_read, evaluated
+from .reevaluation import DEFAULT_SPEED, LazyMetrics, baseline_read, read_metrics
 from .result import Result, TargetResult
 from .solvers import Solve
 from .study import STUDY_CAR, OperatingPoint, Study
@@ -58,7 +57,9 @@ def result_of(
             t.lateral_acceleration,
             t.value,
             # NaN where the design has none
-            baseline_read(study.vehicle_of(case_of(t) or STUDY_CAR, vehicle), design, t.metric, t.point),
+            baseline_read(
+                study.vehicle_of(case_of(t) or STUDY_CAR, vehicle), design, t.metric, t.point, read_metrics(study)
+            ),
             numbers.baseline_reads[i],
             t.weight,
             case_of(t),
@@ -104,8 +105,8 @@ def result_of(
         message = "IPOPT converged but a constraint fails on re-evaluation: the design is not feasible"
     notes = no_effect_notes(study, numbers.fixed) + target_notes(study, problem, numbers, z, targets)
     point = _report_point(study)
-    before = _metrics_or_empty(study.vehicle, study.design, point)
-    after = _metrics_or_empty(vehicle, design, point)
+    before = LazyMetrics(study.vehicle, study.design, point)
+    after = LazyMetrics(vehicle, design, point)
     return Result(
         success=success,
         status=run.status,
@@ -134,14 +135,6 @@ def result_of(
         target_gradients=target_gradients(study, problem, numbers, z),
         cases=tuple((case.name, study.vehicle_of(case.name, vehicle)) for case in study.cases),
     )
-
-
-def _metrics_or_empty(vehicle, design, point: OperatingPoint) -> dict[str, float]:
-    """Every metric at the report point, or {} where the car has no steady state there."""
-    try:
-        return dict(evaluated(vehicle, design, point.speed, point.lateral_acceleration))
-    except RolldesignError:
-        return {}
 
 
 def _report_point(study: Study) -> OperatingPoint:

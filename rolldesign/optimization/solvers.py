@@ -12,6 +12,7 @@ import numpy as np
 from ..interrupts import deferred_interrupt
 from ..output import silenced_output
 from .encoding import Numbers
+from .epigraph import extra_bounds, full_start
 from .problem import Problem
 
 #: Scaled variables this close to a bound are put on it (interior-point iterates stay just inside).
@@ -63,14 +64,15 @@ def call_solver(solver, quiet: bool = True, **arguments) -> tuple[dict, float]:
         return out, time.perf_counter() - tic
 
 
-def run_ipopt(problem: Problem, numbers: Numbers, z0: np.ndarray, verbose: bool) -> Solve:
-    solver = problem.verbose_solver if verbose else problem.solver
+def run_ipopt(problem: Problem, numbers: Numbers, z0: np.ndarray, verbose: bool, jit: bool = False) -> Solve:
+    """One solve with `Problem.solver` (``jit``: its compiled twin where it builds)."""
+    solver = problem.verbose_solver if verbose else (jit and problem.jit_solver) or problem.solver
     return _solve_of(problem, solver, *call_solver(solver, not verbose, **_arguments(problem, numbers, z0)))
 
 
-def run_sqp(problem: Problem, numbers: Numbers, z0: np.ndarray) -> Solve:
-    """One solve with `Problem.sqp_solver`."""
-    solver = problem.sqp_solver
+def run_sqp(problem: Problem, numbers: Numbers, z0: np.ndarray, jit: bool = False) -> Solve:
+    """One solve with `Problem.sqp_solver` (``jit``: its compiled twin where it builds)."""
+    solver = (jit and problem.jit_sqp_solver) or problem.sqp_solver
     solve = _solve_of(problem, solver, *call_solver(solver, **_arguments(problem, numbers, z0)))
     solve.solver = "sqpmethod"
     return solve
@@ -78,10 +80,9 @@ def run_sqp(problem: Problem, numbers: Numbers, z0: np.ndarray) -> Solve:
 
 def _arguments(problem: Problem, numbers: Numbers, z0: np.ndarray) -> dict:
     z0, lower, upper = numbers.bounds(z0)
-    extra_lower, extra_upper = problem.x_bounds()  # (a worst-case bound)
-    n = len(lower)
-    lbx, ubx = [*lower, *extra_lower[n:]], [*upper, *extra_upper[n:]]
-    x0 = problem.full_start(z0, numbers.p)
+    extra_lower, extra_upper = extra_bounds(problem)  # (a worst-case bound)
+    lbx, ubx = [*lower, *extra_lower], [*upper, *extra_upper]
+    x0 = full_start(problem, z0, numbers.p)
     return {"x0": x0, "p": numbers.p, "lbx": lbx, "ubx": ubx, "lbg": numbers.lbg, "ubg": numbers.ubg}
 
 
