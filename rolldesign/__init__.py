@@ -27,6 +27,9 @@ from .errors import (
 _LAZY = {
     **dict.fromkeys(("HandlingDiagram", "handling_diagram"), ".analysis.diagram"),
     "load": ".files",
+    "save": ".carfile",
+    **dict.fromkeys(("Check", "check"), ".optimization.requirements"),
+    "PointMass": ".payload",
     **dict.fromkeys(("FLAGS", "METRICS", "TYRE_METRICS", "StateSpace", "evaluate", "state_space"), ".model"),
     **dict.fromkeys(
         ("Constraint", "Objective", "Result", "Study", "Target", "Variable", "load_study", "optimize", "optimize_many"),
@@ -44,6 +47,7 @@ if TYPE_CHECKING:
     from .analysis.local_sensitivity import Sensitivity, sensitivity
     from .analysis.parameter_sweep import Sweep, sweep
     from .analysis.transient import frequency_response, modes, step_response, transient_metrics
+    from .carfile import save
     from .files import load
     from .model import FLAGS, METRICS, TYRE_METRICS, StateSpace, evaluate, state_space
     from .optimization import (
@@ -58,7 +62,9 @@ if TYPE_CHECKING:
         optimize_many,
     )
     from .optimization.pareto_front import ParetoFront, pareto
+    from .optimization.requirements import Check, check
     from .params import Design, Tyre, TyreModel, Vehicle
+    from .payload import PointMass
 
 
 def __getattr__(name: str):
@@ -79,6 +85,7 @@ __all__ = [
     "FLAGS",
     "METRICS",
     "TYRE_METRICS",
+    "Check",
     "Constraint",
     "ConvergenceError",
     "Design",
@@ -86,6 +93,7 @@ __all__ = [
     "InputError",
     "LimitExceededError",
     "Objective",
+    "PointMass",
     "ParetoFront",
     "PlausibilityWarning",
     "Result",
@@ -103,6 +111,7 @@ __all__ = [
     "TyreModel",
     "Variable",
     "Vehicle",
+    "check",
     "evaluate",
     "frequency_response",
     "handling_diagram",
@@ -111,6 +120,7 @@ __all__ = [
     "modes",
     "optimize",
     "optimize_many",
+    "save",
     "pareto",
     "sensitivity",
     "state_space",

@@ -1,8 +1,9 @@
 """The ``rolldesign`` command line.
 
 Exit status: 0 success; 1 a study not solved (infeasible or IPOPT not converged: the report is still
-printed) or an internal error; 2 bad input; 130 interrupted (Ctrl-C). Every error is one line on
-stderr, never a traceback, unless ``--debug`` is given (``rolldesign --debug evaluate ...``).
+printed), a requirement that fails ``check``, or an internal error; 2 bad input; 130 interrupted
+(Ctrl-C). Every error is one line on stderr, never a traceback, unless ``--debug`` is given
+(``rolldesign --debug evaluate ...``).
 """
 
 from __future__ import annotations
@@ -14,15 +15,11 @@ import sys
 import warnings
 from collections.abc import Sequence
 
+from .cli_arguments import MAX_POINTS, _Parser, _quantity, _whole_number
 from .errors import InputError, RolldesignError, one_line, show_warnings_on_one_line
 
 # The model (CasADi, pint, matplotlib) is imported when the parser is built and the commands run,
 # inside `main`'s error handling, so a Ctrl-C while it loads exits 130 with one line like any other.
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str):  # one line, exit 2
-        self.exit(2, f"{self.prog}: error: {message}\n")
 
 
 def _cmd_evaluate(args: argparse.Namespace) -> int:
@@ -60,14 +57,16 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
         progress=False if args.quiet else None,  # a bar of the starts on a terminal
     )
     data = result.to_dict(timing=False)  # byte-identical output for the same study
-    written = []
+    written = [result.to_csv(args.csv)] if args.csv else []
     if folder is not None:
+        from .carfile import save
         from .plots.comparison import save_comparison_figures
         from .plots.optimum import design_change_figure
 
-        write_json(folder / "result.json", data)
-        save_figure(design_change_figure(study, result), folder / "design_change.png", dpi=120)
-        written = [folder / "result.json", folder / "design_change.png", *save_comparison_figures(result, folder)]
+        title = f"{study.name}: the study's car with the design optimize returned ({result.design_status})"
+        written += [write_json(folder / "result.json", data), save(folder / "car.toml", *result.car, title=title)]
+        written.append(save_figure(design_change_figure(study, result), folder / "design_change.png", dpi=120))
+        written += save_comparison_figures(result, folder)
     if args.json:
         print(json.dumps(data, indent=2, allow_nan=False))
     else:
@@ -76,6 +75,14 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
         if written:
             print(f"\nwrote {', '.join(str(path) for path in written)}")
     return 0 if result.success else 1
+
+
+def _cmd_check(args: argparse.Namespace) -> int:
+    from .optimization.requirements import check
+
+    result = check(args.study, args.design)
+    print(json.dumps(result.to_dict(), indent=2, allow_nan=False) if args.json else result.table())
+    return 0 if result.passed else 1
 
 
 DEFAULT_SENSITIVITY_METRICS = ("understeer_gradient", "damping_ratio", "natural_frequency", "roll_gradient")
@@ -186,35 +193,6 @@ def _cmd_tyre(args: argparse.Namespace) -> int:
     return 0
 
 
-#: Most a_y values a handling diagram may have (each is a steady-state solve).
-MAX_POINTS = 100_000
-
-
-def _whole_number(minimum: int, maximum: int | None = None):
-    """An argparse type: a whole number in [minimum, maximum], with a one-line message otherwise."""
-
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-        if value < minimum:
-            raise argparse.ArgumentTypeError(f"{value} must be at least {minimum}")
-        if maximum is not None and value > maximum:
-            raise argparse.ArgumentTypeError(f"{value} must be at most {maximum}")
-        return value
-
-    return parse
-
-
-def _quantity(text: str) -> float | str:
-    """A command-line value: a plain number (SI) or a unit string."""
-    try:
-        return float(text)
-    except ValueError:
-        return text
-
-
 def build_parser() -> argparse.ArgumentParser:
     from .analysis.diagram import DEFAULT_POINTS
 
@@ -258,7 +236,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     op.add_argument("study", nargs="?", help="study TOML file (default: the bundled passenger-car study)")
     op.add_argument("--json", action="store_true", help="print one JSON object (SI) instead of the report")
-    op.add_argument("--out", metavar="DIR", help="write result.json and figures to DIR")
+    op.add_argument("--out", metavar="DIR", help="write result.json, car.toml and design_change.png to DIR")
+    op.add_argument("--csv", metavar="FILE", help="write the targets, constraints and variables as CSV (SI)")
     op.add_argument("--verbose", action="store_true", help="show IPOPT's iteration log")
     op.add_argument("--starts", type=_whole_number(1), default=1, help="number of starting points (multi-start)")
     op.add_argument(
@@ -272,6 +251,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="NLP solver: sqp (default: SQP first, IPOPT where its answer does not hold) or ipopt (IPOPT alone)",
     )
     op.set_defaults(run=_cmd_optimize)
+
+    ch = commands.add_parser("check", parents=[debug], help="check a design against a study's requirements")
+    ch.add_argument("study", help="study TOML file (its targets need a tolerance, default 5 %%)")
+    ch.add_argument("--design", metavar="FILE", help="car file with the design to check (default: the baseline)")
+    ch.add_argument("--json", action="store_true", help="print one JSON object (SI) instead of the table")
+    ch.set_defaults(run=_cmd_check)
 
     se = commands.add_parser(
         "sensitivity",

@@ -29,7 +29,21 @@ LAYERS = (
     ("base", ("errors", "units", "interrupts", "output", "progress", "vectorize", "simd_source", "native")),
     # a .tir file and the tyre equations the car inputs read their linear stiffnesses from (docs/tyres.md)
     ("tyre data", ("mf_coefficients", "tir", "model.geometry", "model.tyre", "model.magic_formula")),
-    ("inputs", ("params", "plausibility", "files", "tyre_input", "suspension", "suspension.*")),
+    (
+        "inputs",
+        (
+            "params",
+            "plausibility",
+            "files",
+            "tyre_input",
+            "suspension",
+            "suspension.*",
+            "payload",
+            "loadcase",
+            "carfile",
+            "toml_files",
+        ),
+    ),
     ("equations", ("model.*",)),
     (
         "registry",
@@ -45,7 +59,7 @@ LAYERS = (
     ("display", ("report",)),
     ("analyses and optimiser", ("analysis", "analysis.*", "optimization", "optimization.*")),
     ("figures", ("plots", "plots.*")),
-    ("command line", ("cli", "__main__")),
+    ("command line", ("cli", "cli_arguments", "__main__", "testing")),
 )
 
 

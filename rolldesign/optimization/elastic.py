@@ -3,11 +3,10 @@ violates them least in total (scaled), solved by `Problem.elastic_solver`."""
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from .encoding import Numbers
+from .epigraph import extra_bounds, full_start
 from .problem import Problem
 from .solvers import call_solver, snap
 
@@ -16,14 +15,15 @@ def elastic_design(problem: Problem, numbers: Numbers, z0: np.ndarray) -> np.nda
     """The design of least total (scaled) constraint violation; None if even that fails."""
     nc = problem.n_constraints
     z0, lower, upper = numbers.bounds(z0)  # the variables no requirement depends on stay fixed
-    x0 = np.concatenate([z0, np.zeros(2 * nc)])
+    x0 = np.concatenate([full_start(problem, z0, numbers.p), np.zeros(2 * nc)])
+    extra_lower, extra_upper = extra_bounds(problem, 2 * nc)  # (a worst-case bound, then the slacks)
     solver = problem.elastic_solver
     out, _ = call_solver(
         solver,
         x0=x0,
         p=numbers.p,
-        lbx=[*lower, *[0.0] * 2 * nc],
-        ubx=[*upper, *[math.inf] * 2 * nc],
+        lbx=[*lower, *extra_lower],
+        ubx=[*upper, *extra_upper],
         lbg=numbers.lbg,
         ubg=numbers.ubg,
     )

@@ -16,7 +16,7 @@ from ..suspension import Suspension, is_hardware_variable, quantity_info, split_
 from ..suspension.specs import all_quantities
 
 if TYPE_CHECKING:
-    from .study import Variable
+    from .variables import Variable
 
 #: Hardware-determined roll parameters that the derived roll-stiffness variables also set.
 _STIFFNESS = ("roll_stiffness_front", "roll_stiffness_rear")

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import feasibility, hardware_variables
+from .case_reads import case_of
 from .elastic import elastic_design
 from .encoding import Numbers, decode, reads
 from .feasibility import CONSTRAINT_TOLERANCE, constraint_rows
@@ -18,7 +19,7 @@ from .proxy_watch import proxy_watch
 from .reevaluation import DEFAULT_SPEED, LazyMetrics, baseline_read, read_metrics
 from .result import Result, TargetResult
 from .solvers import Solve
-from .study import OperatingPoint, Study
+from .study import STUDY_CAR, OperatingPoint, Study
 
 
 def result_of(
@@ -56,9 +57,14 @@ def result_of(
             t.speed,
             t.lateral_acceleration,
             t.value,
-            baseline_read(vehicle, design, t.metric, t.point, read_metrics(study)),  # NaN where it has none
+            # NaN where the design has none
+            baseline_read(
+                study.vehicle_of(case_of(t) or STUDY_CAR, vehicle), design, t.metric, t.point, read_metrics(study)
+            ),
             numbers.baseline_reads[i],
             t.weight,
+            case_of(t),
+            t.band,
         )
         for i, t in enumerate(study.targets)
     )
@@ -129,10 +135,11 @@ def result_of(
         requirement_sensitivities=requirement_sensitivities(study, problem, numbers, run) if success else (),
         target_gradients=target_gradients(study, problem, numbers, z),
         proxy_watch=proxy_watch(study, vehicle, design),
+        cases=tuple((case.name, study.vehicle_of(case.name, vehicle)) for case in study.cases),
     )
 
 
 def _report_point(study: Study) -> OperatingPoint:
-    speeds = [point.speed for _, point in reads(study) if point.speed is not None]
-    accelerations = [point.lateral_acceleration for _, point in reads(study) if point.lateral_acceleration]
+    speeds = [point.speed for _, point, _ in reads(study) if point.speed is not None]
+    accelerations = [point.lateral_acceleration for _, point, _ in reads(study) if point.lateral_acceleration]
     return OperatingPoint(speeds[0] if speeds else DEFAULT_SPEED, accelerations[0] if accelerations else 0.0)

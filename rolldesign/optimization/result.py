@@ -5,12 +5,16 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 from ..model.registry import metric_info
+from ..output import write_csv
 from ..params import Design, Vehicle, car_field_info
 from ..report import display_factor, display_value, finite_or_none, format_number, format_table, json_safe
-from .study import OperatingPoint, baseline_value, variable_units
+from .result_tables import CSV_HEADER, cases_table, csv_rows
+from .study import OperatingPoint
+from .variables import baseline_value, variable_units
 
 if TYPE_CHECKING:
     from ..suspension import Suspension
@@ -45,13 +49,31 @@ class TargetResult:
     achieved: float
     baseline: float
     weight: float
+    #: The load case (None: the study has no [[case]] tables).
+    case: str | None = None
+    #: The pass band: |error| <= tolerance passes (SI; `Target.band`).
+    tolerance: float = math.inf
 
     @property
     def error(self) -> float:
         return self.achieved - self.requested
 
+    @property
+    def margin(self) -> float:
+        """tolerance - |error| (> 0 inside the band, < 0 outside; -inf where the design has no value)."""
+        return self.tolerance - abs(self.error) if math.isfinite(self.achieved) else -math.inf
+
+    @property
+    def passed(self) -> bool:
+        return self.margin >= 0
+
     def to_dict(self) -> dict:
-        return {**json_safe(asdict(self)), "error": finite_or_none(self.error)}
+        return {
+            **json_safe(asdict(self)),
+            "error": finite_or_none(self.error),
+            "margin": finite_or_none(self.margin),
+            "passed": self.passed,
+        }
 
 
 @dataclass(frozen=True)
@@ -75,9 +97,16 @@ class ConstraintResult:
     active: bool
     multiplier: float
     violation: float = 0.0
+    #: The load case (None: the study has no [[case]] tables).
+    case: str | None = None
+
+    @property
+    def passed(self) -> bool:
+        """The bound holds (``margin`` is 0 within the re-evaluation tolerance, 1e-6 of its scale)."""
+        return math.isfinite(self.value) and self.margin >= 0
 
     def to_dict(self) -> dict:
-        return json_safe(asdict(self))
+        return {**json_safe(asdict(self)), "passed": self.passed}
 
 
 @dataclass(frozen=True)
@@ -136,6 +165,13 @@ class Result:
     #: The car's suspension hardware (theory section 12) at the answer and at the baseline; None without.
     suspension: Suspension | None = None
     baseline_suspension: Suspension | None = None
+    #: The load cases (name, that case's car with the returned design's varied fields); () without [[case]].
+    cases: tuple[tuple[str, Vehicle], ...] = ()
+
+    @property
+    def car(self) -> tuple[Vehicle, Design]:
+        """(vehicle, design) of the returned design: the study's car with its varied fields."""
+        return self.vehicle, self.design
 
     def variable_value(self, name: str, which: str = "after") -> float:
         if which == "after":
@@ -209,10 +245,16 @@ class Result:
             "notes": list(self.notes),
             "requirement_sensitivities": [r.to_dict() for r in self.requirement_sensitivities],
             "target_gradients": [
-                {"target": self.targets[i].metric, "variable": name, "derivative": finite_or_none(value)}
+                {
+                    "target": self.targets[i].metric,
+                    "case": self.targets[i].case,
+                    "variable": name,
+                    "derivative": finite_or_none(value),
+                }
                 for i, name, value in self.target_gradients
             ],
             "proxy_watch": [w.to_dict() for w in self.proxy_watch],
+            "cases": {name: car.to_dict() for name, car in self.cases},
             "iterations": self.iterations,
             "solve_time": self.solve_time,
             "starts": self.starts,
@@ -221,6 +263,12 @@ class Result:
         if not timing:
             del data["solve_time"]
         return data
+
+    def to_csv(self, path) -> Path:
+        """Write the result's tables as CSV (atomically): one row per target, constraint (per load case)
+        and variable, SI values; the header names each column with its unit, and the ``unit`` column
+        gives the SI unit of a row's values. Returns the path."""
+        return write_csv(path, CSV_HEADER, csv_rows(self))
 
     def report(self) -> str:
         """A readable report in display units: outcome, targets, constraints, design before -> after."""
@@ -235,44 +283,46 @@ class Result:
         ]
         if self.message:
             lines.append(self.message)
+        if self.cases:
+            lines += ["", "Load cases", cases_table(self.cases)]
         if self.targets:
+            cases = any(t.case for t in self.targets)
             rows = [
                 (
                     t.metric,
+                    *((t.case,) if cases else ()),
                     OperatingPoint(t.speed, t.lateral_acceleration).label(),
                     _shown(t.metric, t.requested),
                     _shown(t.metric, t.baseline),
                     _shown(t.metric, t.achieved),
                     _shown(t.metric, t.error),
+                    _shown(t.metric, t.tolerance),
+                    "pass" if t.passed else "FAIL",
                     _unit(t.metric),
                 )
                 for t in self.targets
             ]
-            lines += [
-                "",
-                "Targets",
-                format_table(rows, ("metric", "at", "requested", "before", "achieved", "error", "unit")),
-            ]
+            header = ("metric", *(("case",) if cases else ()), "at", "requested", "before", "achieved", "error")
+            lines += ["", "Targets", format_table(rows, (*header, "tolerance", "", "unit"))]
         if self.constraints:
+            cases = any(c.case for c in self.constraints)
             rows = [
                 (
                     c.metric,
+                    *((c.case,) if cases else ()),
                     OperatingPoint(c.speed, c.lateral_acceleration).label(),
                     _shown(c.metric, c.min),
                     _shown(c.metric, c.max),
                     _shown(c.metric, c.baseline),
                     _shown(c.metric, c.value),
                     _shown(c.metric, c.margin),
-                    "active" if c.active else "",
+                    ("pass" if c.passed else "FAIL") + (", active" if c.active else ""),
                     _unit(c.metric),
                 )
                 for c in self.constraints
             ]
-            lines += [
-                "",
-                "Constraints",
-                format_table(rows, ("metric", "at", "min", "max", "before", "after", "margin", "", "unit")),
-            ]
+            header = ("metric", *(("case",) if cases else ()), "at", "min", "max", "before", "after", "margin")
+            lines += ["", "Constraints", format_table(rows, (*header, "", "unit"))]
         rows = []
         for name in self.variables:
             unit, display, _ = variable_units(name)
@@ -304,7 +354,7 @@ class Result:
                 shown = value * display_factor(info.unit, info.display) / display_factor(unit, display)
                 rows.append(
                     (
-                        target.metric,
+                        target.metric + (f" ({target.case})" if target.case else ""),
                         OperatingPoint(target.speed, target.lateral_acceleration).label(),
                         name,
                         format_number(shown),

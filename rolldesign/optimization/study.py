@@ -13,44 +13,18 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..errors import InputError, StudyWarning, suggest
+from ..loadcase import LoadCase
 from ..model.compiled import registry, tyre_kind
 from ..model.registry import METRICS, TYRE_METRICS, metric_info
-from ..params import Design, Vehicle, car_field_info
+from ..params import Design, Vehicle
 from ..plausibility import warn_if_implausible
-from ..suspension import Suspension, is_hardware_variable
+from ..suspension import Suspension
 from ..units import convert, shown, to_si
 from . import hardware_variables
+from .variables import VEHICLE_VARIABLES, Variable, baseline_value, variable_units
 
 #: Every metric name of every tyre model kind (a study checks its car's kind in `Study`).
 KNOWN_METRICS = {**METRICS, **TYRE_METRICS}
-
-#: Quantities a study can vary: every Design field, the derived roll-stiffness pair, and roll damping.
-DERIVED_VARIABLES = {
-    "roll_stiffness_total": ("N*m/rad", "kN*m/rad", "total roll stiffness K_phi = K_phi_f + K_phi_r"),
-    "roll_stiffness_split": ("", "%", "front share of roll stiffness K_phi_f / K_phi"),
-}
-VEHICLE_VARIABLES = ("roll_damping",)
-
-
-def variable_units(name: str) -> tuple[str, str, str]:
-    """(SI unit, display unit, description) of a design variable (hardware ones too, theory 12)."""
-    if is_hardware_variable(name):
-        return hardware_variables.units(name)[:3]
-    if name in DERIVED_VARIABLES:
-        return DERIVED_VARIABLES[name]
-    info = car_field_info(name)
-    return info["unit"], info["display"], info["description"]
-
-
-def variable_names() -> tuple[str, ...]:
-    return (*Design.field_names(), *DERIVED_VARIABLES, *VEHICLE_VARIABLES)
-
-
-def baseline_value(name: str, vehicle: Vehicle, design: Design, suspension: Suspension | None = None) -> float:
-    """The baseline value of a variable (derived ones from the design, hardware ones from ``suspension``)."""
-    if is_hardware_variable(name):
-        return hardware_variables.baseline(name, suspension)
-    return getattr(vehicle if name in VEHICLE_VARIABLES else design, name)
 
 
 def _finite_positive_weight(value: object, where: str) -> float:
@@ -58,50 +32,6 @@ def _finite_positive_weight(value: object, where: str) -> float:
     if weight < 0:
         raise InputError(f"{where} = {shown(value, weight)}: expected a weight >= 0")
     return weight
-
-
-@dataclass(frozen=True)
-class Variable:
-    """A design quantity the optimiser may move within [lower, upper] (SI or unit strings)."""
-
-    name: str
-    lower: float
-    upper: float
-
-    def __post_init__(self) -> None:
-        if is_hardware_variable(self.name):
-            hardware_variables.units(self.name)  # an InputError for an unknown quantity
-        elif not isinstance(self.name, str) or self.name not in variable_names():
-            raise InputError(f"variables: {self.name!r} is not a design quantity{suggest(self.name, variable_names())}")
-        unit = variable_units(self.name)[0]
-        lower = to_si(self.lower, unit, f"variables.{self.name}[0]")
-        upper = to_si(self.upper, unit, f"variables.{self.name}[1]")
-        if not lower < upper:
-            raise InputError(
-                f"variables.{self.name} = [{shown(self.lower, lower)}, {shown(self.upper, upper)}]: "
-                "expected lower < upper"
-            )
-        admissible = {
-            "roll_stiffness_split": (0.0, 1.0),
-            "roll_stiffness_total": (0.0, math.inf),
-            "roll_stiffness_front": (0.0, math.inf),
-            "roll_stiffness_rear": (0.0, math.inf),
-            "roll_damping": (0.0, math.inf),
-        }.get(self.name)
-        if admissible and not (admissible[0] <= lower and upper <= admissible[1]):
-            raise InputError(
-                f"variables.{self.name} = [{lower:g}, {upper:g}]: expected bounds within "
-                f"[{admissible[0]:g}, {admissible[1]:g}]"
-            )
-        if is_hardware_variable(self.name):
-            hardware_variables.check_bounds(self.name, lower, upper)
-        object.__setattr__(self, "lower", lower)
-        object.__setattr__(self, "upper", upper)
-
-    @property
-    def scale(self) -> float:
-        """upper - lower: the optimiser works in (value - lower) / scale, in [0, 1]."""
-        return self.upper - self.lower
 
 
 @dataclass(frozen=True)
@@ -155,11 +85,29 @@ def _metric_and_point(metric: str, speed: object, lateral_acceleration: object, 
 
 class _ReadAtPoint:
     """A metric read at an operating point: checks the metric and converts ``speed`` and
-    ``lateral_acceleration`` in place (the subclasses are frozen dataclasses with those fields)."""
+    ``lateral_acceleration`` in place (the subclasses are frozen dataclasses with those fields).
+
+    ``cases`` names the load cases it applies to (None: every case of the study).
+    """
 
     metric: str | None
     speed: float | None
     lateral_acceleration: float | None
+    cases: tuple[str, ...] | None
+
+    def _resolve_cases(self, where: str) -> None:
+        cases = self.cases
+        if cases is None:
+            return
+        names = [cases] if isinstance(cases, str) else cases
+        if isinstance(names, Mapping) or not hasattr(names, "__iter__"):
+            raise InputError(f"{where}: cases = {cases!r}: expected a case name or a list of names")
+        names = tuple(names)
+        if not names or not all(isinstance(n, str) and n for n in names):
+            raise InputError(f"{where}: cases = {cases!r}: expected a case name or a non-empty list of names")
+        if len(set(names)) != len(names):
+            raise InputError(f"{where}: case {next(n for n in names if names.count(n) > 1)!r} is named twice")
+        object.__setattr__(self, "cases", names)
 
     def _resolve_point(self, where: str) -> None:
         point = _metric_and_point(self.metric, self.speed, self.lateral_acceleration, where)
@@ -171,6 +119,28 @@ class _ReadAtPoint:
         return OperatingPoint(self.speed, self.lateral_acceleration)
 
 
+#: The pass tolerance of a target without ``tolerance =``: 5 % of its value (a check of a target of
+#: value 0 needs an explicit absolute tolerance).
+DEFAULT_TOLERANCE = "5 %"
+
+
+def _tolerance(value: object, unit: str, where: str) -> float | str:
+    """A tolerance as given: ``"x %"`` (kept as the string ``"x %"``) or an absolute value (SI float) >= 0."""
+    if isinstance(value, str) and value.strip().endswith("%"):
+        number = value.strip()[:-1].strip()
+        try:
+            percent = float(number)
+        except ValueError:
+            raise InputError(f"{where} = {value!r}: expected a percentage such as '2 %'") from None
+        if not (math.isfinite(percent) and percent >= 0):
+            raise InputError(f"{where} = {value!r}: expected a percentage >= 0")
+        return f"{percent:g} %"
+    number = to_si(value, unit, where)
+    if number < 0:
+        raise InputError(f"{where} = {shown(value, number)}: expected a tolerance >= 0")
+    return number
+
+
 @dataclass(frozen=True)
 class Target(_ReadAtPoint):
     """A least-squares target: weight * ((metric - value) / scale)^2 in the objective."""
@@ -180,12 +150,28 @@ class Target(_ReadAtPoint):
     weight: float = 1.0
     speed: float | None = None
     lateral_acceleration: float | None = None
+    cases: tuple[str, ...] | None = None
+    #: The pass band of a requirement check (`rolldesign.check`): an absolute value (SI or a unit string,
+    #: ``"0.1 deg/g"``) or a percentage of ``value`` (``"2 %"``); None: `DEFAULT_TOLERANCE`.
+    tolerance: float | str | None = None
     where: str = field(default="target", compare=False, repr=False)
 
     def __post_init__(self) -> None:
         self._resolve_point(self.where)
-        object.__setattr__(self, "value", to_si(self.value, metric_info(self.metric).unit or "", f"{self.where}.value"))
+        self._resolve_cases(self.where)
+        unit = metric_info(self.metric).unit or ""
+        object.__setattr__(self, "value", to_si(self.value, unit, f"{self.where}.value"))
         object.__setattr__(self, "weight", _finite_positive_weight(self.weight, f"{self.where}.weight"))
+        if self.tolerance is not None:
+            object.__setattr__(self, "tolerance", _tolerance(self.tolerance, unit, f"{self.where}.tolerance"))
+
+    @property
+    def band(self) -> float:
+        """The absolute pass tolerance [SI]: |achieved - value| <= band passes a check."""
+        tolerance = DEFAULT_TOLERANCE if self.tolerance is None else self.tolerance
+        if isinstance(tolerance, str):  # "x %"
+            return abs(self.value) * float(tolerance.rstrip("% ")) / 100
+        return tolerance
 
 
 @dataclass(frozen=True)
@@ -197,10 +183,12 @@ class Constraint(_ReadAtPoint):
     max: float | None = None
     speed: float | None = None
     lateral_acceleration: float | None = None
+    cases: tuple[str, ...] | None = None
     where: str = field(default="constraint", compare=False, repr=False)
 
     def __post_init__(self) -> None:
         self._resolve_point(self.where)
+        self._resolve_cases(self.where)
         unit = metric_info(self.metric).unit or ""
         written = {"min": self.min, "max": self.max}
         for bound in ("min", "max"):
@@ -219,7 +207,10 @@ class Objective(_ReadAtPoint):
     """Terms beyond the targets: change penalty, and optionally minimise or maximise one metric.
 
     ``change_weight`` multiplies sum(((x - x_baseline) / (upper - lower))^2) over the variables.
-    ``metric`` with ``sense`` "minimize"/"maximize" adds weight * metric / |baseline metric|.
+    ``metric`` with ``sense`` "minimize"/"maximize" adds weight * metric / |baseline metric| (summed
+    over its ``cases``, default every case). ``worst_case``: the target term is the largest, over the
+    cases, of each case's sum of weighted squared target errors (an epigraph variable in the NLP)
+    instead of their sum.
     """
 
     change_weight: float = 0.0
@@ -228,8 +219,13 @@ class Objective(_ReadAtPoint):
     weight: float = 1.0
     speed: float | None = None
     lateral_acceleration: float | None = None
+    cases: tuple[str, ...] | None = None
+    worst_case: bool = False
 
     def __post_init__(self) -> None:
+        self._resolve_cases("objective")
+        if not isinstance(self.worst_case, bool):
+            raise InputError(f"objective.worst_case = {self.worst_case!r}: expected true or false")
         object.__setattr__(
             self, "change_weight", _finite_positive_weight(self.change_weight, "objective.change_weight")
         )
@@ -240,9 +236,18 @@ class Objective(_ReadAtPoint):
             self._resolve_point(f"objective.{self.sense}")
 
 
+#: The name of the one load case of a study without ``[[case]]`` tables (its rows show no case).
+STUDY_CAR = "study car"
+
+
 @dataclass(frozen=True)
 class Study:
-    """A complete design problem. ``design`` is the baseline and the starting point."""
+    """A complete design problem. ``design`` is the baseline and the starting point.
+
+    ``cases`` are the load cases (`rolldesign.loadcase.LoadCase`: the study's car changed by overrides,
+    a payload or another tyre); none: the study's car is the one case. One set of variables serves
+    every case; a requirement applies to the cases it names (``cases``), by default to every case.
+    """
 
     vehicle: Vehicle
     design: Design
@@ -253,6 +258,7 @@ class Study:
     name: str = "study"
     #: The car's suspension hardware (theory section 12), whose quantities may be variables.
     suspension: Suspension | None = None
+    cases: tuple[LoadCase, ...] = ()
 
     def __post_init__(self) -> None:
         for name, cls in (("vehicle", Vehicle), ("design", Design), ("objective", Objective)):
@@ -260,7 +266,12 @@ class Study:
                 article = "an" if name == "objective" else "a"
                 got = type(getattr(self, name)).__name__
                 raise InputError(f"study.{name}: expected {article} {cls.__name__}, got {got}")
-        for name, cls in (("variables", Variable), ("targets", Target), ("constraints", Constraint)):
+        for name, cls in (
+            ("variables", Variable),
+            ("targets", Target),
+            ("constraints", Constraint),
+            ("cases", LoadCase),
+        ):
             items = getattr(self, name)
             if isinstance(items, (str, Mapping)) or not hasattr(items, "__iter__"):
                 raise InputError(f"study.{name}: expected a sequence of {cls.__name__}, got {type(items).__name__}")
@@ -284,6 +295,7 @@ class Study:
                 "use either front/rear or total/split"
             )
         hardware_variables.check_study(self.variables, self.vehicle, self.design, self.suspension)
+        self._check_cases(names)
         for variable in self.variables:
             value = baseline_value(variable.name, self.vehicle, self.design, self.suspension)
             _warn_baseline_outside(variable, value)
@@ -301,10 +313,59 @@ class Study:
         ):
             raise InputError("study: nothing to optimise (no target, constraint or objective)")
 
+    def _check_cases(self, variables: list[str]) -> None:
+        case_names = [case.name for case in self.cases]
+        if len(set(case_names)) != len(case_names):
+            raise InputError(
+                f"[[case]]: the name {next(n for n in case_names if case_names.count(n) > 1)!r} is used twice"
+            )
+        kind = tyre_kind(self.vehicle)
+        for case in self.cases:
+            if tyre_kind(case.vehicle) != kind:
+                raise InputError(
+                    f"case {case.name!r}: its tyre model ({tyre_kind(case.vehicle)}) differs from the study car's "
+                    f"({kind}): give the [tyre] table in the study, a [case.tyre] only changes its keys"
+                )
+            varied = [name for name in variables if name in VEHICLE_VARIABLES and name in case.changes]
+            if varied:
+                raise InputError(
+                    f"case {case.name!r}: sets {varied[0]!r}, which the study varies (one value for every case)"
+                )
+        for item in (*self.targets, *self.constraints, self.objective):
+            for name in item.cases or ():
+                if not self.cases:
+                    raise InputError(f"{_where(item)}: case {name!r}: the study has no [[case]] tables")
+                if name not in case_names:
+                    raise InputError(f"{_where(item)}: unknown case {name!r}{suggest(name, case_names)}")
+
+    @property
+    def load_cases(self) -> tuple[LoadCase, ...]:
+        """The cases, or the study's car as the one case (named `STUDY_CAR`)."""
+        return self.cases or (LoadCase(STUDY_CAR, self.vehicle),)
+
+    def case_names(self, item: Target | Constraint | Objective) -> tuple[str, ...]:
+        """The names of the cases ``item`` applies to (its ``cases``, or every case)."""
+        return item.cases or tuple(case.name for case in self.load_cases)
+
+    def vehicle_of(self, case: str, varied: Vehicle | None = None) -> Vehicle:
+        """The car of case ``case``, with the study's varied vehicle fields taken from ``varied``
+        (a decoded design's vehicle; None: the baseline)."""
+        car = next((c.vehicle for c in self.load_cases if c.name == case), None)
+        if car is None:
+            raise InputError(f"unknown case {case!r}{suggest(case, [c.name for c in self.load_cases])}")
+        if varied is None:
+            return car
+        names = [v.name for v in self.variables if v.name in VEHICLE_VARIABLES]
+        return car.replace(**{name: getattr(varied, name) for name in names}) if names else car
+
     def replace(self, **changes: Any) -> Study:
         import dataclasses
 
         return dataclasses.replace(self, **changes)
+
+
+def _where(item: Target | Constraint | Objective) -> str:
+    return getattr(item, "where", "objective")
 
 
 def _warn_baseline_outside(variable: Variable, baseline: float) -> None:

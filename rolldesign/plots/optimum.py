@@ -7,7 +7,8 @@ import math
 
 from ..model.registry import metric_info
 from ..optimization.result import Result
-from ..optimization.study import OperatingPoint, Study, variable_units
+from ..optimization.study import OperatingPoint, Study
+from ..optimization.variables import variable_units
 from ..report import display_value, format_number
 from .style import GRID, figure, figure_legend
 
