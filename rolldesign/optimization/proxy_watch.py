@@ -96,7 +96,7 @@ def warning(before: dict[str, float], after: dict[str, float], proxies: list[str
 def proxy_watch(study: Study, vehicle: Vehicle, design: Design) -> tuple[ProxyWatch, ...]:
     """A `ProxyWatch` per speed at which the study reads `natural_frequency` or `damping_ratio`."""
     speeds: dict[float, list[str]] = {}
-    for metric, point in reads(study):
+    for metric, point, _case in reads(study):  # the base car's speeds (the exact model per case: not yet)
         if metric in PROXIES:
             speed = point.speed if point.speed is not None else DEFAULT_SPEED
             speeds.setdefault(speed, [])
