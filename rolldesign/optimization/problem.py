@@ -24,6 +24,7 @@ from ..model.registry import MODE_METRICS, RESPONSE_METRICS
 from ..output import silenced_output
 from ..params import Design, Vehicle
 from ..suspension import AXLES, Suspension, is_hardware_variable, split_variable_name
+from .parameter_blocks import ParameterBlocks as _Parameters
 from .variables import DERIVED_VARIABLES, VEHICLE_VARIABLES
 
 #: Guard: K_phi' >= ROLL_STABILITY_MARGIN * K_phi keeps the optimiser away from roll instability.
@@ -109,36 +110,6 @@ class Structure:
                 if hasattr(hardware.geometry, "denominator") and any(q.endswith(("_y", "_z")) for q in points):
                     guards.append(("linkage", AXLES.index(axle)))
         return tuple(guards)
-
-
-class _Parameters:
-    """Named blocks of the NLP parameter vector."""
-
-    def __init__(self, sizes: dict[str, int]):
-        self.sizes = sizes
-        self.symbols = {name: ca.SX.sym(name, size) for name, size in sizes.items()}
-        self.vector = ca.vertcat(*self.symbols.values())
-
-    def __getitem__(self, name: str) -> ca.SX:
-        return self.symbols[name]
-
-    def block(self, vector, name: str):
-        """The entries of block ``name`` in a numeric parameter-sized vector."""
-        start = 0
-        for key, size in self.sizes.items():
-            if key == name:
-                return vector[start : start + size]
-            start += size
-        raise KeyError(name)
-
-    def pack(self, values: dict[str, list[float]]) -> list[float]:
-        out: list[float] = []
-        for name, size in self.sizes.items():
-            block = list(values[name])
-            if len(block) != size:
-                raise ValueError(f"parameter block {name}: {len(block)} values, expected {size}")
-            out.extend(block)
-        return out
 
 
 class Problem:
