@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ast
 import json
 import os
 import re
@@ -132,9 +133,39 @@ def test_every_file_the_package_writes_goes_through_output_py():
         if path.name == "output.py" and path.parent.name == "rolldesign":
             continue
         for number, line in enumerate(path.read_text().splitlines(), 1):
-            if WRITES.search(line):
+            found = WRITES.search(line)
+            if found and not (found.group().startswith(".to_csv(") and _OWN_TO_CSV_IS_ATOMIC):
                 offenders.append(f"{path.relative_to(ROOT)}:{number}: {line.strip()}")
     assert offenders == []
+
+
+def _package_to_csv_methods() -> list[tuple[str, ast.FunctionDef]]:
+    methods = []
+    for path in sorted((ROOT / "rolldesign").rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.FunctionDef) and node.name == "to_csv":
+                methods.append((str(path.relative_to(ROOT)), node))
+    return methods
+
+
+def _writes_through_output_py(method: ast.FunctionDef) -> bool:
+    """A ``to_csv`` that takes a path must hand the text to output.py's atomic writers."""
+    takes_path = len(method.args.args) > 1
+    calls = {
+        node.func.id for node in ast.walk(method) if isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
+    }
+    return not takes_path or bool(calls & {"write_csv", "write_atomic"})
+
+
+# ``x.to_csv(path)`` is a write (pandas' is not atomic); the package's own to_csv methods are exempt
+# only while every one of them that takes a path writes through output.py
+_OWN_TO_CSV_IS_ATOMIC = all(_writes_through_output_py(method) for _, method in _package_to_csv_methods())
+
+
+def test_the_package_s_own_to_csv_methods_write_through_output_py():
+    methods = _package_to_csv_methods()
+    assert len(methods) >= 3  # Result, Sweep, the handling diagram
+    assert [name for name, method in methods if not _writes_through_output_py(method)] == []
 
 
 def test_the_write_pattern_catches_writes():
