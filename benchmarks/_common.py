@@ -7,6 +7,11 @@ import json
 import statistics
 import time
 from collections.abc import Callable
+from pathlib import Path
+
+#: Issue 17's benchmark NLP: the former default study (8 variables, the equivalent 2-DOF model's damping);
+#: the default study asks the exact 3-DOF model since issue 13 and is timed beside it (`peer.py`).
+EQUIVALENT_STUDY = Path(__file__).resolve().parent / "equivalent_model_study.toml"
 
 
 def median_time(fn: Callable[[], object], repeats: int) -> tuple[float, object]:

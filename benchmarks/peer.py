@@ -14,11 +14,10 @@ from __future__ import annotations
 import math
 import statistics
 import time
-from importlib.resources import files
 
 import casadi as ca
 import numpy as np
-from _common import main, median_time
+from _common import EQUIVALENT_STUDY, main, median_time
 from scipy.optimize import minimize
 
 import rolldesign as rd
@@ -26,7 +25,7 @@ from rolldesign.optimization import Target, load_study, optimize
 from rolldesign.optimization.encoding import numbers_of, structure_of
 from rolldesign.optimization.problem import problem_for
 
-STUDY = files("rolldesign") / "examples" / "default_study.toml"
+STUDY = EQUIVALENT_STUDY
 
 
 class HandWritten:

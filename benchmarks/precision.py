@@ -10,14 +10,12 @@ within its tolerance of the bound, an active-set SQP lands on it.
 
 from __future__ import annotations
 
-from importlib.resources import files
-
 import numpy as np
-from _common import main
+from _common import EQUIVALENT_STUDY, main
 
 from rolldesign.optimization import Constraint, Target, load_study, optimize
 
-STUDY = files("rolldesign") / "examples" / "default_study.toml"
+STUDY = EQUIVALENT_STUDY
 
 
 def _off_bound(result) -> float:

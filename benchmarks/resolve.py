@@ -9,11 +9,10 @@ from __future__ import annotations
 
 import statistics
 import time
-from importlib.resources import files
 
 import casadi as ca
 import numpy as np
-from _common import main
+from _common import EQUIVALENT_STUDY, main
 from scipy.optimize import minimize
 
 from rolldesign.optimization import Target, load_study, optimize
@@ -44,7 +43,7 @@ def _slsqp(problem, g_fn, numbers):
 
 
 def run(solves: int = 100) -> dict:
-    study = load_study(files("rolldesign") / "examples" / "default_study.toml")
+    study = load_study(EQUIVALENT_STUDY)
     assert len(study.variables) == 8
     requested = np.linspace(2.0, 3.0, solves)  # understeer targets [deg/g], re-solved in turn
     studies = [
