@@ -1,12 +1,14 @@
-"""Pareto study: understeer gradient against yaw damping ratio at 100 km/h.
+"""Pareto study: understeer gradient against the yaw-mode damping ratio at 100 km/h (exact 3-DOF model).
 
 Run: python studies/pareto_understeer_damping.py [--out DIR] [--points N]
      (default DIR: studies/out/pareto_understeer_damping)
 
 Over the variables and constraints of the bundled default study (roll-stiffness split and total,
-roll-centre heights, camber and roll-steer rates; roll <= 5 deg/g, natural frequency >= 1.1 Hz, no
-inner-wheel lift at 0.8 g), how much understeer can a design have for a given yaw damping? The
-front is traced by the epsilon-constraint method, each point warm-started from the previous one.
+roll-centre heights, camber and roll-steer rates; yaw-rate overshoot <= 12 %, roll <= 5 deg/g, yaw
+natural frequency >= 1.1 Hz, no inner-wheel lift at 0.8 g) without its floor on the yaw damping (the
+front's second axis), how much understeer can a design have for a given yaw damping? On this car
+the understeer that roll steer adds costs yaw damping. The front is traced by the epsilon-constraint
+method, each point warm-started from the previous one.
 """
 
 from __future__ import annotations
@@ -32,11 +34,12 @@ def main() -> None:
     args = parser.parse_args()
     folder = output_folder(args.out)
 
-    study = load_study(files("rolldesign") / "examples" / "default_study.toml")
+    default = load_study(files("rolldesign") / "examples" / "default_study.toml")
+    study = default.replace(constraints=tuple(c for c in default.constraints if c.metric != "yaw_damping_ratio"))
     front = pareto(
         study,
         Objective(metric="understeer_gradient", sense="maximize"),
-        Objective(metric="damping_ratio", sense="minimize", speed="100 km/h"),
+        Objective(metric="yaw_damping_ratio", sense="maximize", speed="100 km/h"),
         points=args.points,
     )
     rows = []
@@ -59,7 +62,7 @@ def main() -> None:
             rows,
             (
                 "understeer [deg/g]",
-                "damping",
+                "yaw damping",
                 "split [%]",
                 "K_phi [kN*m/rad]",
                 "camber_f",
@@ -77,7 +80,7 @@ def main() -> None:
         folder / "pareto.json",
         {
             "understeer_gradient": front.first.tolist(),
-            "damping_ratio": front.second.tolist(),
+            "yaw_damping_ratio": front.second.tolist(),
             "success": front.success.tolist(),
             "designs": [r.design.to_dict() for r in front.results],
         },

@@ -143,3 +143,25 @@ def test_a_study_of_the_equivalent_two_dof_damping_is_watched_and_warned():
     assert result.to_dict()["proxy_watch"][0]["after"]["yaw_damping_ratio"] == pytest.approx(
         watch.after["yaw_damping_ratio"]
     )
+
+
+def test_the_step_metrics_have_finite_derivatives_wherever_they_are_finite():
+    """A real (overdamped) mode pair or a response without overshoot once gave NaN derivatives behind
+    finite values (SX passes an if_else's untaken branch into the derivatives: 0 * inf): the default
+    study maximising the exact yaw damping stopped with IPOPT's Invalid_Number_Detected."""
+    from rolldesign.optimization import load_study
+    from rolldesign.optimization.encoding import numbers_of, structure_of
+    from rolldesign.optimization.problem import problem_for
+
+    study = load_study(DEFAULT_STUDY)
+    problem = problem_for(structure_of(study))
+    numbers = numbers_of(study, problem)
+    jacobian = ca.Function("j", [problem.z, problem.params.vector], [problem.g, ca.jacobian(problem.g, problem.z)])
+    designs = np.random.default_rng(0).uniform(0, 1, (8, 400))
+    designs[1] *= 0.1  # soft roll springs: overdamped modes and responses without overshoot
+    g, j = jacobian.map(400)(designs, numbers.p)
+    g, j = np.asarray(g), np.asarray(j).reshape(len(numbers.lbg), 400, 8, order="F")
+    finite = np.isfinite(g)
+    overshoot = [c.metric for c in study.constraints].index("yaw_rate_overshoot")
+    assert finite.mean() > 0.9 and (g[overshoot] == 0).sum() >= 10  # responses without overshoot among them
+    assert np.isfinite(j[finite]).all()

@@ -32,14 +32,14 @@ def test_abe_problems_prints_the_textbook_answers(tmp_path):
 
 
 @pytest.mark.parametrize(
-    ("script", "figure"),
+    ("script", "figure", "options"),
     [
-        ("abe_fig_6_24.py", "fig_6_24.png"),
-        ("pareto_understeer_damping.py", "pareto.png"),
+        ("abe_fig_6_24.py", "fig_6_24.png", ()),
+        ("pareto_understeer_damping.py", "pareto.png", ("--points", "6")),  # (an exact-model front: ~4 s a point)
     ],
 )
-def test_study_scripts_write_their_figures(tmp_path, script, figure):
-    _check_figures(_run(script, "--out", str(tmp_path)), tmp_path / figure)
+def test_study_scripts_write_their_figures(tmp_path, script, figure, options):
+    _check_figures(_run(script, "--out", str(tmp_path), *options), tmp_path / figure)
 
 
 def _check_figures(out: str, figure) -> None:

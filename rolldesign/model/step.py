@@ -71,11 +71,15 @@ def _modal(factor, t):
     x = k2 * t**2
     series_c = decay * (1 - x / 2 + x**2 / 24 - x**3 / 720)
     series_s = decay * t * (1 - x / 6 + x**2 / 120 - x**3 / 5040)
-    k = ca.fmax(kappa, 1e-300)
-    grow, fall = ca.exp((kappa - sigma) * t), ca.exp(-(kappa + sigma) * t)
+    small = ca.fabs(x) < _SERIES
+    # each branch sees kappa only where it is taken (else 0, and 1 as a divisor): SX's if_else passes the
+    # other branches into the derivatives (0 * inf = NaN), and exp((kappa - sigma) t) of a lightly damped
+    # oscillatory pair overflows at the tail's long times
+    real_kappa = ca.if_else(k2 < 0, kappa, 0)
+    k = ca.if_else(small, 1, kappa)
+    grow, fall = ca.exp((real_kappa - sigma) * t), ca.exp(-(real_kappa + sigma) * t)
     real_c, real_s = (grow + fall) / 2, (grow - fall) / (2 * k)
     osc_c, osc_s = decay * ca.cos(kappa * t), decay * ca.sin(kappa * t) / k
-    small = ca.fabs(x) < _SERIES
     e_c = ca.if_else(small, series_c, ca.if_else(k2 > 0, osc_c, real_c))
     e_s = ca.if_else(small, series_s, ca.if_else(k2 > 0, osc_s, real_s))
     return e_c, e_s, k2
@@ -151,9 +155,18 @@ def time_grid(yaw, roll) -> tuple[list, Expr]:
     return [h * k for k in range(1, GRID_POINTS + 1)], h
 
 
+def _damped_frequency(factor) -> Expr:
+    """kappa = sqrt(c - b^2/4) of s^2 + b s + c, 0 for a real pair [rad/s]; its derivative is 0 there, not
+    the 0 * inf = NaN of sqrt(fmax(., 0)) at 0 (SX passes both branches of an if_else into derivatives)."""
+    b, c = factor
+    disc = c - b**2 / 4
+    oscillates = disc > 0
+    return ca.if_else(oscillates, ca.sqrt(ca.if_else(oscillates, disc, 1)), 0)
+
+
 def _shortest_period(yaw, roll) -> Expr:
     """2 pi / (largest damped frequency kappa of the two factors) [s] (inf for two real pairs)."""
-    kappa = [ca.sqrt(ca.fmax(c - b**2 / 4, 0)) for b, c in (yaw, roll)]
+    kappa = [_damped_frequency(factor) for factor in (yaw, roll)]
     return 2 * math.pi / ca.fmax(ca.fmax(kappa[0], kappa[1]), 1e-12)
 
 
@@ -202,11 +215,17 @@ def refine_peak(output: StepOutput, best, proven) -> tuple[Expr, Expr]:
     t = best_t
     for _ in range(NEWTON_STEPS):
         _, dy, d2y = output.normalised(t)
-        step = ca.if_else(d2y < 0, dy / d2y, -h / 4 * ca.sign(dy))  # climb when not concave
+        concave = d2y < 0
+        # the quotient's denominator is -1 where the branch is not taken: SX's if_else passes a NaN of
+        # the other branch into the derivatives (0 * NaN), and a monotone tail has dy = d2y = 0 exactly
+        step = ca.if_else(concave, dy / ca.if_else(concave, d2y, -1), -h / 4 * ca.sign(dy))  # climb if not concave
         t = ca.fmin(ca.fmax(t - step, lo), hi)
     y = output.normalised(t)[0]
     peak_time = ca.if_else(y > 1, t, ca.inf)
-    return ca.if_else(proven, peak_time, math.nan), ca.if_else(proven, ca.fmax(y - 1, 0), math.nan)
+    # if_else, not fmax(y - 1, 0): without overshoot its derivative is exactly 0 (fmax's would be 0 times
+    # dy/dz, NaN where the refined peak time sits on a monotone response's flat end)
+    overshoot = ca.if_else(y > 1, y - 1, 0)
+    return ca.if_else(proven, peak_time, math.nan), ca.if_else(proven, overshoot, math.nan)
 
 
 def crossing_time(output: StepOutput, grid, values, level: float) -> Expr:
@@ -220,10 +239,11 @@ def crossing_time(output: StepOutput, grid, values, level: float) -> Expr:
         found = ca.if_else(first, 1, found)
         previous_t, previous_y = t, y
     y_lo, y_hi = output.normalised(found_lo)[0], output.normalised(found_hi)[0]
-    t = found_lo + (level - y_lo) / (y_hi - y_lo) * (found_hi - found_lo)
+    rise = y_hi - y_lo  # > 0 where found; the guards below keep 0/0 (not found) out of the derivatives
+    t = found_lo + (level - y_lo) / ca.if_else(found == 1, rise, 1) * (found_hi - found_lo)
     for _ in range(NEWTON_STEPS):
         y, dy, _ = output.normalised(t)
-        t = ca.fmin(ca.fmax(t - (y - level) / dy, found_lo), found_hi)
+        t = ca.fmin(ca.fmax(t - (y - level) / ca.if_else(dy != 0, dy, 1), found_lo), found_hi)
     return ca.if_else(found == 1, t, math.nan)
 
 

@@ -87,7 +87,11 @@ def _arguments(problem: Problem, numbers: Numbers, z0: np.ndarray) -> dict:
 
 
 def _solve_of(problem: Problem, solver, out: dict, elapsed: float) -> Solve:
-    stats = solver.stats()
+    try:
+        stats = solver.stats()
+    except RuntimeError as exc:  # CasADi 3.8's sqpmethod can end in a state its stats cannot name
+        stats = {"return_status": f"unnamed solver state ({str(exc).splitlines()[-1].strip()})", "success": False}
+        stats["iter_count"] = 0  # (not known; the fallback solves again)
     z = np.asarray(out["x"]).ravel()[: len(problem.structure.variables)]  # (without a worst-case bound)
     z = snap(z)
     return Solve(
