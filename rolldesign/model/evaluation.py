@@ -21,6 +21,7 @@ from ..native import BulkFunction  # issue 17: the compiled bulk path
 from ..params import Design, Vehicle, batch_shape
 from ..vectorize import Workspace
 from .compiled import CSE, _steady_state, _tyre_inputs, expressions, registry, tyre_kind, tyre_values
+from .fast_call import FastFunction
 from .flags import compute_flags, raise_for_steady_state
 from .guards import check_roll_stability, operating_point
 from .registry import CONDITIONAL, TRANSIENT_METRICS, TYRE_METRICS
@@ -86,6 +87,12 @@ def _evaluation(kind: str, names: tuple[str, ...]) -> ca.Function:
 
 
 @cache
+def _one_car(kind: str, names: tuple[str, ...]) -> FastFunction:
+    """`_evaluation` for one car through its call buffer (`fast_call`: ~1 us instead of ~100 us a call)."""
+    return FastFunction(_evaluation(kind, names))
+
+
+@cache
 def _bulk(kind: str, names: tuple[str, ...]) -> BulkFunction:
     """Bulk evaluation of `_evaluation`: compiled C or the numpy replay (`rolldesign.native`, issue 17)."""
     return BulkFunction(_evaluation(kind, names))
@@ -101,8 +108,8 @@ def _raw(
     if batch:
         out, residuals = _bulk(kind, names).rows(v, d, [speed], [a_y], tyre, progress=progress, out=out)
     else:
-        out, residuals = (np.asarray(x) for x in _evaluation(kind, names)(v, d, speed, a_y, tyre))
-        out = out.ravel()
+        out, residuals = _one_car(kind, names)(v, d, speed, a_y, tyre)
+        residuals = residuals.reshape(-1, 1)  # (rows, one design), as in bulk
     return dict(zip(names, out)), residuals
 
 

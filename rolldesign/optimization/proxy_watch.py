@@ -12,6 +12,7 @@ way or differs from the proxy by more than `RELATIVE_THRESHOLD`.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator, Sequence
 from dataclasses import asdict, dataclass
 
 from ..errors import RolldesignError
@@ -93,8 +94,44 @@ def warning(before: dict[str, float], after: dict[str, float], proxies: list[str
     return "the equivalent 2-DOF proxy misleads: " + "; ".join(reasons) + " (target the exact 3-DOF metrics)"
 
 
-def proxy_watch(study: Study, vehicle: Vehicle, design: Design) -> tuple[ProxyWatch, ...]:
-    """A `ProxyWatch` per speed at which the study reads `natural_frequency` or `damping_ratio`."""
+class LazyProxyWatch(Sequence):
+    """The watches of `proxy_watch`, evaluated on first read (the exact 3-DOF model before and after costs
+    more than a solve: reports and JSON read it, a loop of solves need not pay for it; issue 17). Equal to
+    the tuple of its watches; pickled as that tuple."""
+
+    def __init__(self, study: Study, vehicle: Vehicle, design: Design, speeds: dict[float, list[str]]):
+        self._args = (study, vehicle, design, speeds)
+        self._watches: tuple[ProxyWatch, ...] | None = None
+
+    def _all(self) -> tuple[ProxyWatch, ...]:
+        if self._watches is None:
+            self._watches = _watches(*self._args)
+        return self._watches
+
+    def __getitem__(self, index):
+        return self._all()[index]
+
+    def __len__(self) -> int:
+        return len(self._args[3])
+
+    def __iter__(self) -> Iterator[ProxyWatch]:
+        return iter(self._all())
+
+    def __eq__(self, other: object) -> bool:
+        return tuple(self) == (tuple(other) if isinstance(other, Sequence) else other)
+
+    __hash__ = None  # (a mutable cache inside)
+
+    def __repr__(self) -> str:
+        return repr(self._all())
+
+    def __reduce__(self):
+        return tuple, (self._all(),)
+
+
+def proxy_watch(study: Study, vehicle: Vehicle, design: Design) -> Sequence[ProxyWatch]:
+    """A `ProxyWatch` per speed at which the study reads `natural_frequency` or `damping_ratio` (evaluated
+    on first read: `LazyProxyWatch`; ``()`` when the study reads neither)."""
     speeds: dict[float, list[str]] = {}
     for metric, point, _case in reads(study):  # the base car's speeds (the exact model per case: not yet)
         if metric in PROXIES:
@@ -102,6 +139,10 @@ def proxy_watch(study: Study, vehicle: Vehicle, design: Design) -> tuple[ProxyWa
             speeds.setdefault(speed, [])
             if metric not in speeds[speed]:
                 speeds[speed].append(metric)
+    return LazyProxyWatch(study, vehicle, design, speeds) if speeds else ()
+
+
+def _watches(study: Study, vehicle: Vehicle, design: Design, speeds: dict[float, list[str]]) -> tuple:
     watches = []
     for speed, proxies in speeds.items():
         before = _values(study.vehicle, study.design, speed)

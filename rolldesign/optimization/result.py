@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -161,7 +161,7 @@ class Result:
     #: The solver whose answer this is: "ipopt", "sqpmethod" or "ipopt after sqpmethod (<its status>)".
     solver: str = "ipopt"
     #: Where the study reads the equivalent 2-DOF yaw mode: the exact 3-DOF counterparts (`proxy_watch`).
-    proxy_watch: tuple = ()
+    proxy_watch: Sequence = ()  # (a LazyProxyWatch: evaluated on first read)
     #: The car's suspension hardware (theory section 12) at the answer and at the baseline; None without.
     suspension: Suspension | None = None
     baseline_suspension: Suspension | None = None

@@ -10,6 +10,7 @@ import math
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 from ..errors import InputError, StudyWarning, suggest
@@ -338,9 +339,9 @@ class Study:
                 if name not in case_names:
                     raise InputError(f"{_where(item)}: unknown case {name!r}{suggest(name, case_names)}")
 
-    @property
+    @cached_property
     def load_cases(self) -> tuple[LoadCase, ...]:
-        """The cases, or the study's car as the one case (named `STUDY_CAR`)."""
+        """The cases, or the study's car as the one case (named `STUDY_CAR`; built once per study)."""
         return self.cases or (LoadCase(STUDY_CAR, self.vehicle),)
 
     def case_names(self, item: Target | Constraint | Objective) -> tuple[str, ...]:
