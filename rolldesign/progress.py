@@ -22,6 +22,8 @@ def progress_bar(total: int, description: str, show: bool | None = None):
     show
         True: always draw it; False: never; None: in a notebook, or where stderr is a terminal.
     """
+    if show is False:
+        return _NoBar(total)  # (a solve of one start need not import or build a tqdm bar: issue 17)
     import sys
 
     from tqdm.auto import tqdm
@@ -31,6 +33,25 @@ def progress_bar(total: int, description: str, show: bool | None = None):
     else:
         disable = not show
     return tqdm(total=total, desc=description, disable=disable, file=sys.stderr, leave=False, dynamic_ncols=True)
+
+
+class _NoBar:
+    """What `progress_bar` gives when nothing is to be drawn: counts, draws nothing."""
+
+    def __init__(self, total: int):
+        self.total, self.n = total, 0
+
+    def update(self, n: int = 1) -> None:
+        self.n += n
+
+    def close(self) -> None:
+        pass
+
+    def __enter__(self) -> _NoBar:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        pass
 
 
 def counter(bar) -> Callable[[int, int], None]:

@@ -109,7 +109,7 @@ def _raw(
         out, residuals = _bulk(kind, names).rows(v, d, [speed], [a_y], tyre, progress=progress, out=out)
     else:
         out, residuals = _one_car(kind, names)(v, d, speed, a_y, tyre)
-        residuals = residuals.reshape(-1, 1)  # (rows, one design), as in bulk
+        out = out.ravel()
     return dict(zip(names, out)), residuals
 
 

@@ -19,14 +19,25 @@ import numpy as np
 
 
 class FastFunction:
-    """``function`` called through per-thread call buffers: ``fast(*inputs)`` -> list of 1-D arrays.
+    """``function`` called through per-thread call buffers: ``fast(*inputs)`` -> list of arrays.
 
-    Each input is a float, a sequence of floats or a 1-D array of the input's number of nonzeros (dense
-    inputs: its number of elements); each result is a new 1-D array of the output's nonzeros.
+    Each input is a float, a sequence of floats or an array with the input's number of nonzeros (dense
+    inputs: its number of elements, column-major). Each result is a new 2-D array shaped as the output
+    (``numpy.asarray`` of the ordinary call's `casadi.DM`; sparse outputs are densified). `named` takes
+    and gives the inputs and outputs by name, as ``function(**inputs)`` does.
     """
 
     def __init__(self, function: ca.Function):
+        self.source = function  # (the Function asked for; `function` is its densified twin if need be)
+        if not all(function.sparsity_out(i).is_dense() for i in range(function.n_out())):
+            inputs = function.mx_in()
+            outputs = [ca.densify(x) for x in function.call(inputs)]
+            function = ca.Function(function.name() + "_dense", inputs, outputs)
         self.function = function
+        self._shapes = [function.size_out(i) for i in range(function.n_out())]
+        self._names_in = function.name_in()
+        self._names_out = function.name_out()
+        self._defaults = [function.default_in(i) for i in range(function.n_in())]
         self._local = threading.local()
 
     def _buffers(self) -> tuple:
@@ -46,9 +57,23 @@ class FastFunction:
     def __call__(self, *values: float | Sequence[float] | np.ndarray) -> list[np.ndarray]:
         _, trigger, inputs, outputs = self._buffers()
         for array, value in zip(inputs, values, strict=True):
-            array[:] = value
+            array[:] = np.ravel(value, order="F") if np.ndim(value) > 1 else value
         trigger()
-        return [array.copy() for array in outputs]
+        return [array.reshape(shape, order="F") for array, shape in zip((a.copy() for a in outputs), self._shapes)]
+
+    def stats(self) -> dict:
+        """The statistics of this thread's last call (a solver's ``return_status``, ``iter_count``, ...): a
+        buffered call keeps its own, ``function.stats()`` does not see them."""
+        return self._buffers()[0].stats()
+
+    def named(self, **values: float | Sequence[float] | np.ndarray) -> dict[str, np.ndarray]:
+        """Inputs by name (a missing one takes the Function's default, e.g. -inf for an nlpsol's lbx),
+        outputs by name."""
+        unknown = set(values) - set(self._names_in)
+        if unknown:
+            raise KeyError(f"{self.function.name()}: no input {sorted(unknown)[0]!r}")
+        ordered = [values.get(name, default) for name, default in zip(self._names_in, self._defaults)]
+        return dict(zip(self._names_out, self(*ordered)))
 
 
 __all__ = ["FastFunction"]

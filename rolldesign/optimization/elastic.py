@@ -8,7 +8,7 @@ import numpy as np
 from .encoding import Numbers
 from .epigraph import extra_bounds, full_start
 from .problem import Problem
-from .solvers import call_solver, snap
+from .solvers import call_solver, snap, solver_stats
 
 
 def elastic_design(problem: Problem, numbers: Numbers, z0: np.ndarray) -> np.ndarray | None:
@@ -27,7 +27,7 @@ def elastic_design(problem: Problem, numbers: Numbers, z0: np.ndarray) -> np.nda
         lbg=numbers.lbg,
         ubg=numbers.ubg,
     )
-    if not solver.stats()["success"]:
+    if not solver_stats(solver)["success"]:
         return None
     z = np.asarray(out["x"]).ravel()[: len(z0)]
     return snap(z)

@@ -136,7 +136,7 @@ def decode(study: Study, problem: Problem, z: np.ndarray, numbers: Numbers) -> t
     key = (study, problem, numbers, np.asarray(z, dtype=float).tobytes())
     if _LAST_DECODED and all(a is b for a, b in zip(_LAST_DECODED[0][:3], key[:3])) and _LAST_DECODED[0][3] == key[3]:
         return _LAST_DECODED[1]
-    vehicle_vec, design_vec = problem.car(z, numbers.p)
+    vehicle_vec, design_vec = problem.fast("car")(z, numbers.p)
     values = dict(zip(Vehicle.field_names(), np.asarray(vehicle_vec).ravel().tolist()))
     varied = {v.name: values[v.name] for v in study.variables if v.name in VEHICLE_VARIABLES}
     vehicle = study.vehicle.replace(**varied) if varied else study.vehicle

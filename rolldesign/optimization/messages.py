@@ -102,7 +102,7 @@ def target_notes(
             "factor A' = A + B (sections 6-7: r/delta = (V/l)/(1 + A'V^2), omega_n'^2 = (2l/(mkV))^2 K_f K_r "
             "(1 + A'V^2)), so for a given car they cannot be set independently: they compete"
         )
-    jac = np.asarray(problem.target_jacobian(z, numbers.p))
+    jac = problem.fast("target_jacobian")(z, numbers.p)[0]
     free = [i for i, zi in enumerate(z) if 1e-6 < zi < 1 - 1e-6 and i not in numbers.fixed]
     if jac.size and len(study.targets) > 1:
         sv = np.linalg.svd(jac[:, free], compute_uv=False) if free else np.zeros(0)

@@ -120,7 +120,7 @@ def result_of(
         suspension=hardware_variables.decoded(study.variables, z, study.suspension),
         baseline_suspension=study.suspension,
         variables=tuple(v.name for v in study.variables),
-        objective=float(problem.objective(z, numbers.p)),
+        objective=problem.fast("objective")(z, numbers.p)[0].item(),
         targets=targets,
         constraints=tuple(constraints),
         metrics_point=point,

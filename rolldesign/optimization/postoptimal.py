@@ -16,7 +16,7 @@ from .study import Study
 
 def target_gradients(study: Study, problem: Problem, numbers: Numbers, z: np.ndarray):
     """d target metric / d variable (SI) at ``z``, from the exact Jacobian of the scaled residuals."""
-    jac = np.asarray(problem.target_jacobian(z, numbers.p)).reshape(len(study.targets), len(study.variables))
+    jac = problem.fast("target_jacobian")(z, numbers.p)[0].reshape(len(study.targets), len(study.variables))
     return tuple(
         (i, v.name, float(jac[i, j] * numbers.target_scales[i] / v.scale))
         for i in range(len(study.targets))

@@ -19,6 +19,7 @@ import casadi as ca
 from .. import native
 from ..interrupts import deferred_interrupt
 from ..model.compiled import compiled_model
+from ..model.fast_call import FastFunction
 from ..model.modes import CROSSING_BAND
 from ..model.registry import MODE_METRICS, RESPONSE_METRICS
 from ..output import silenced_output
@@ -252,6 +253,14 @@ class Problem:
                 vehicle[vehicle_names.index(name)] = value[name]
             vehicles.append(ca.vertcat(*vehicle))
         return vehicles, ca.vertcat(*(design[name] for name in design_names))
+
+    def fast(self, name: str) -> FastFunction:
+        """The Function attribute ``name`` (``car``, ``objective``, ``target_jacobian``) called through its
+        buffer (`rolldesign.model.fast_call`: numpy arrays, no casadi.DM conversion)."""
+        calls = self.__dict__.setdefault("_fast_calls", {})
+        if name not in calls:
+            calls[name] = FastFunction(getattr(self, name))
+        return calls[name]
 
     def guard_bounds(self) -> tuple[list[float], list[float]]:
         return list(self.guard_lower), [ca.inf] * len(self.guard_lower)

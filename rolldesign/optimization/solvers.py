@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..interrupts import deferred_interrupt
+from ..model.fast_call import FastFunction
 from ..output import silenced_output
 from .encoding import Numbers
 from .epigraph import extra_bounds, full_start
@@ -58,10 +59,28 @@ def call_solver(solver, quiet: bool = True, **arguments) -> tuple[dict, float]:
     the solver prints: qpOASES' messages, and CasADi's warning after a failed solve ("Failed to
     calculate multipliers"); the Result reports the failure.
     """
+    fast = _fast(solver)
     with deferred_interrupt(), silenced_output() if quiet else nullcontext():
         tic = time.perf_counter()
-        out = solver(**arguments)
+        out = fast.named(**arguments)
         return out, time.perf_counter() - tic
+
+
+def solver_stats(solver) -> dict:
+    """The statistics of the last `call_solver` of ``solver`` in this thread."""
+    return _fast(solver).stats()
+
+
+_FAST: dict[int, FastFunction] = {}  # id(solver) -> its buffered call (the FastFunction keeps it alive)
+
+
+def _fast(solver) -> FastFunction:
+    """The solver called through its buffer (`rolldesign.model.fast_call`): ~0.6 ms less per solve
+    than converting its arguments to and from casadi.DM (issue 17)."""
+    fast = _FAST.get(id(solver))
+    if fast is None or fast.source is not solver:
+        fast = _FAST[id(solver)] = FastFunction(solver)
+    return fast
 
 
 def run_ipopt(problem: Problem, numbers: Numbers, z0: np.ndarray, verbose: bool, jit: bool = False) -> Solve:
@@ -88,7 +107,7 @@ def _arguments(problem: Problem, numbers: Numbers, z0: np.ndarray) -> dict:
 
 def _solve_of(problem: Problem, solver, out: dict, elapsed: float) -> Solve:
     try:
-        stats = solver.stats()
+        stats = solver_stats(solver)
     except RuntimeError as exc:  # CasADi 3.8's sqpmethod can end in a state its stats cannot name
         stats = {"return_status": f"unnamed solver state ({str(exc).splitlines()[-1].strip()})", "success": False}
         stats["iter_count"] = 0  # (not known; the fallback solves again)
@@ -96,7 +115,7 @@ def _solve_of(problem: Problem, solver, out: dict, elapsed: float) -> Solve:
     z = snap(z)
     return Solve(
         z,
-        float(out["f"]),
+        np.asarray(out["f"]).item(),
         np.asarray(out["lam_g"]).ravel(),
         np.asarray(out["lam_p"]).ravel(),
         np.asarray(out["lam_x"]).ravel(),
