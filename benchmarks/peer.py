@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 import statistics
 import time
+from importlib.resources import files
 
 import casadi as ca
 import numpy as np
@@ -26,6 +27,7 @@ from rolldesign.optimization.encoding import numbers_of, structure_of
 from rolldesign.optimization.problem import problem_for
 
 STUDY = EQUIVALENT_STUDY
+DEFAULT_STUDY = files("rolldesign") / "examples" / "default_study.toml"
 
 
 class HandWritten:
@@ -163,6 +165,7 @@ def run(solves: int = 60) -> dict:
         tic = time.perf_counter()
         optimize(study, jit=True)
         jit_times.append(time.perf_counter() - tic)
+    exact = exact_default_study()
     ours, theirs = statistics.median(ours_times), statistics.median(peer_times)
     solver = statistics.median(solver_times)
     # one evaluate() of the optimum on every metric, against only the metrics the study reads
@@ -183,13 +186,38 @@ def run(solves: int = 60) -> dict:
         "speedup_over_peer": theirs / ours,
         "objective_agreement_max_relative": max(agreement),
         "solvers_used": sorted(solvers),
+        **exact,
+    }
+
+
+def exact_default_study(solves: int = 5) -> dict:
+    """The bundled default study (the exact 3-DOF response since issue 13): its first optimize() (the
+    symbolic build of the step-response graph and its solver) and the median of re-solves with the
+    understeer target moved across 2.1-2.3 deg/g. No peer: a hand-written script of the global step
+    peaks with a proven tail is not what a user writes."""
+    study = load_study(DEFAULT_STUDY)
+    tic = time.perf_counter()
+    optimize(study)
+    first = time.perf_counter() - tic
+    times, solvers = [], set()
+    for u in np.linspace(2.1, 2.3, solves):
+        tic = time.perf_counter()
+        result = optimize(study.replace(targets=(Target("understeer_gradient", f"{u} deg/g"),)))
+        times.append(time.perf_counter() - tic)
+        assert result.success, result.message
+        solvers.add(result.solver)
+    return {
+        "exact_default_first_optimize_s": first,
+        "exact_default_optimize_median_ms": statistics.median(times) * 1e3,
+        "exact_default_solvers_used": sorted(solvers),
     }
 
 
 def report(r: dict) -> str:
     return "\n".join(
         [
-            f"default study, {r['solves']} re-solves: optimize() against a hand-written SLSQP peer",
+            f"issue 17's NLP (the former default study, equivalent 2-DOF model), {r['solves']} re-solves: "
+            "optimize() against a hand-written SLSQP peer",
             f"  rolldesign optimize(), median        {r['optimize_median_ms']:8.2f} ms   (goal <= 0.6 ms; "
             f"answered by {', '.join(r['solvers_used'])})",
             f"  of which the solver call             {r['solver_call_median_ms']:8.2f} ms   (Python around it: "
@@ -200,6 +228,9 @@ def report(r: dict) -> str:
             f"  plain-Python formulas + SLSQP (FD)   {r['slsqp_peer_median_ms']:8.2f} ms",
             f"  speed-up over the peer               {r['speedup_over_peer']:8.1f} x    (goal >= 10x; "
             f"objectives agree to {r['objective_agreement_max_relative']:.1e})",
+            f"the bundled default study (exact 3-DOF step response): first optimize() "
+            f"{r['exact_default_first_optimize_s']:.1f} s (builds), then "
+            f"{r['exact_default_optimize_median_ms']:.0f} ms median ({', '.join(r['exact_default_solvers_used'])})",
         ]
     )
 

@@ -58,14 +58,20 @@ def markdown(summary: dict) -> str:
     mps = lambda x: f"{x / 1e6:.1f} M/s"  # noqa: E731
     rows = [
         (
-            "default study, full `optimize()`",
+            "issue 17's NLP (the former default study: 8 variables, equivalent 2-DOF model), full `optimize()`",
             f"{p['optimize_median_ms']:.2f} ms ({', '.join(p['solvers_used'])}; solver call "
             f"{p['solver_call_median_ms']:.2f} ms)",
             f"the same NLP in plain Python formulas + scipy SLSQP, finite differences: "
             f"{p['slsqp_peer_median_ms']:.1f} ms, so {p['speedup_over_peer']:.1f}× (goal ≤ 0.6 ms, ≥ 10×)",
         ),
         (
-            "the same with `jit=True` (compiled NLP functions)",
+            "the bundled default study (exact 3-DOF step response, since issue 13), `optimize()`",
+            f"{p['exact_default_optimize_median_ms']:.0f} ms a re-solve; the first "
+            f"{p['exact_default_first_optimize_s']:.1f} s (symbolic build)",
+            "the step-peak graph (~28,000 instructions) and its Hessian in CasADi's SX virtual machine",
+        ),
+        (
+            "issue 17's NLP with `jit=True` (compiled NLP functions)",
             f"{p['jit_optimize_median_ms']:.2f} ms",
             "builds once per process and study structure (~2 s)",
         ),
@@ -93,7 +99,10 @@ def markdown(summary: dict) -> str:
             f"{mps(b['raw_compiled_new_designs_per_second'])} new arrays, "
             f"{mps(b['raw_compiled_reused_designs_per_second'])} reused",
             f"memory floor {mps(b['memory_floor_new_designs_per_second'])} / "
-            f"{mps(b['memory_floor_reused_designs_per_second'])}; replay {mps(b['raw_replay_designs_per_second'])}",
+            f"{mps(b['memory_floor_reused_designs_per_second'])} (compiled at "
+            f"{b['raw_compiled_new_designs_per_second'] / b['memory_floor_new_designs_per_second']:.0%} / "
+            f"{b['raw_compiled_reused_designs_per_second'] / b['memory_floor_reused_designs_per_second']:.0%} of it); "
+            f"replay {mps(b['raw_replay_designs_per_second'])}",
         ),
         (
             f"medium arrays, {b['medium_designs']:,} designs (replay)",
