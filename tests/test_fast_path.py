@@ -63,10 +63,11 @@ def test_the_recheck_evaluates_only_the_metrics_the_study_reads(monkeypatch):
     assert pickle.loads(pickle.dumps(result)).metrics_after == after  # crosses to and from worker processes
 
 
-def test_jit_gives_the_uncompiled_optimum(monkeypatch):
+def test_jit_gives_the_uncompiled_optimum(monkeypatch, tmp_path):
     if native.compiler() is None:
         pytest.skip("no C compiler (cc / $CC) on this machine")
     monkeypatch.setattr(problem_module, "_PROBLEMS", {})
+    monkeypatch.chdir(tmp_path)  # CasADi's jit writes jit_tmp*.c into the working folder: none may stay
     # a steady-state study (the default study now reads the 3-DOF response, whose jit build takes minutes)
     study = load_study(STUDIES / "understeer_and_damping.toml")
     plain, compiled = optimize(study), optimize(study, jit=True)
@@ -77,6 +78,7 @@ def test_jit_gives_the_uncompiled_optimum(monkeypatch):
     for v in study.variables:
         assert compiled.variable_value(v.name) == pytest.approx(plain.variable_value(v.name), rel=1e-7, abs=1e-10)
     assert numbers_of(study, problem).p  # (the same parameter vector for both)
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_without_compilation_jit_falls_back_with_one_line(monkeypatch, capsys):

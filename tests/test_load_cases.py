@@ -103,7 +103,7 @@ def test_case_names_are_checked(tmp_path):
     path.write_text(text.replace('name = "driver"', 'name = "laden"'))
     with pytest.raises(rd.InputError, match=r"the name 'laden' is used twice"):
         load_study(path)
-    plain = f'car = "{SEDAN.as_posix()}"\n[variables]\nroll_steer_rear = [0, 0.1]\n[[constraint]]\n'
+    plain = f'car = "{SEDAN.as_posix()}"\n[variables]\nroll_damping = [1000, 9000]\n[[constraint]]\n'
     path.write_text(plain + 'metric = "roll_gradient"\nmax = 0.1\ncase = "laden"\n')
     with pytest.raises(rd.InputError, match=r"case 'laden': the study has no \[\[case\]\] tables"):
         load_study(path)
@@ -160,3 +160,18 @@ def test_requirements_are_read_per_case_without_being_validated_again():
         rd.check(one)
     assert len(caught) == 1
     assert [c.case for c in result.constraints] == ["driver", "laden"]
+
+
+def test_a_case_may_not_change_the_track_of_a_car_with_suspension_hardware(tmp_path):
+    """The hardware's roll stiffness, roll centres and rates follow the track (section 12): a case with
+    another track would keep the study car's roll design, a silently wrong number, so it is refused."""
+    from conftest import EXAMPLES
+
+    path = tmp_path / "s.toml"
+    head = f'car = "{(EXAMPLES / "sedan_hardware.toml").as_posix()}"\n[variables]\nroll_damping = [1000, 9000]\n'
+    body = '[[constraint]]\nmetric = "roll_gradient"\nmax = 0.1\n[[case]]\nname = "wide"\n'
+    path.write_text(head + body + 'track_front = "1.62 m"\n')
+    with pytest.raises(rd.InputError, match=r"case 'wide': sets 'track_front' on a car whose roll design comes"):
+        load_study(path)
+    path.write_text(head + body + 'mass = "1700 kg"\n')  # other fields stay allowed
+    assert load_study(path).cases[0].vehicle.mass == 1700.0

@@ -8,7 +8,6 @@ with the same *structure* (which metrics, which variables) reuses the built IPOP
 
 from __future__ import annotations
 
-from contextlib import nullcontext
 from dataclasses import dataclass
 from functools import cached_property
 from types import SimpleNamespace
@@ -16,16 +15,15 @@ from typing import ClassVar
 
 import casadi as ca
 
-from .. import native
 from ..interrupts import deferred_interrupt
 from ..model.compiled import compiled_model
 from ..model.fast_call import FastFunction
 from ..model.modes import CROSSING_BAND
 from ..model.registry import MODE_METRICS, RESPONSE_METRICS
-from ..output import silenced_output
 from ..params import Design, Vehicle
 from ..suspension import AXLES, Suspension, is_hardware_variable, split_variable_name
 from .parameter_blocks import ParameterBlocks as _Parameters
+from .solver_builds import build_jit_solver, build_solver
 from .variables import DERIVED_VARIABLES, VEHICLE_VARIABLES
 
 #: Guard: K_phi' >= ROLL_STABILITY_MARGIN * K_phi keeps the optimiser away from roll instability.
@@ -284,11 +282,11 @@ class Problem:
 
     @cached_property
     def solver(self) -> ca.Function:
-        return _nlpsol("rolldesign_study", "ipopt", self._nlp, self.options(False))
+        return build_solver("rolldesign_study", "ipopt", self._nlp, self.options(False))
 
     @cached_property
     def verbose_solver(self) -> ca.Function:
-        return _nlpsol("rolldesign_study", "ipopt", self._nlp, self.options(True))
+        return build_solver("rolldesign_study", "ipopt", self._nlp, self.options(True))
 
     @cached_property
     def _nlp(self) -> dict:
@@ -320,17 +318,17 @@ class Problem:
         qpOASES prints a licence banner when built and messages on failed QPs, straight to the file
         descriptors, so it is built (and run, `solvers.run_sqp`) quietly.
         """
-        return _nlpsol("rolldesign_study_sqp", "sqpmethod", self._nlp, self.sqp_options(), quiet=True)
+        return build_solver("rolldesign_study_sqp", "sqpmethod", self._nlp, self.sqp_options(), quiet=True)
 
     @cached_property
     def jit_sqp_solver(self) -> ca.Function | None:
         """`sqp_solver` with the NLP's functions compiled (`jit_options`); None where that cannot be."""
-        return _jit_nlpsol("rolldesign_study_sqp_jit", "sqpmethod", self._nlp, self.sqp_options())
+        return build_jit_solver("rolldesign_study_sqp_jit", "sqpmethod", self._nlp, self.sqp_options())
 
     @cached_property
     def jit_solver(self) -> ca.Function | None:
         """`solver` (IPOPT) with the NLP's functions compiled (`jit_options`); None where that cannot be."""
-        return _jit_nlpsol("rolldesign_study_jit", "ipopt", self._nlp, self.options(False))
+        return build_jit_solver("rolldesign_study_jit", "ipopt", self._nlp, self.options(False))
 
     @cached_property
     def elastic_solver(self) -> ca.Function:
@@ -340,37 +338,7 @@ class Problem:
         g = ca.vertcat(self.g[:nc] + s_lo - s_hi, self.g[nc:])
         f = ca.sum1(s_lo + s_hi) + 1e-6 * ca.sumsqr(self.z - self.params["start"])
         nlp = {"x": ca.vertcat(self.x, s_lo, s_hi), "p": self.params.vector, "f": f, "g": g}
-        return _nlpsol("rolldesign_elastic", "ipopt", nlp, self.options(False))
-
-
-def _nlpsol(name: str, plugin: str, nlp: dict, options: dict, quiet: bool = False) -> ca.Function:
-    """Build a solver, holding Ctrl-C meanwhile (CasADi's C++ may drop it); ``quiet``: its output discarded."""
-    with deferred_interrupt(), silenced_output() if quiet else nullcontext():
-        return ca.nlpsol(name, plugin, nlp, options)
-
-
-def jit_options() -> dict | None:
-    """CasADi's jit through the system C compiler (``$CC``, else ``cc``; ``-O1``: the NLP's functions
-    compile in ~2 s and run ~2x faster than CasADi's virtual machine), or None without one or with
-    ``ROLLDESIGN_COMPILE=0`` (the bulk path's switch, `rolldesign.native`)."""
-    found = native.compiler()
-    if native.mode() == "0" or found is None:
-        return None
-    command, _ = found
-    return {"jit": True, "compiler": "shell", "jit_options": {"compiler": " ".join(command), "flags": ["-O1"]}}
-
-
-def _jit_nlpsol(name: str, plugin: str, nlp: dict, options: dict) -> ca.Function | None:
-    """`_nlpsol` with `jit_options`; None (with a one-line note on stderr) where it cannot build."""
-    jit = jit_options()
-    if jit is None:
-        native.note("jit: no C compiler (or ROLLDESIGN_COMPILE=0): the NLP's functions run uncompiled")
-        return None
-    try:
-        return _nlpsol(name, plugin, nlp, {**options, **jit}, quiet=True)
-    except RuntimeError as exc:
-        native.note(f"jit: compiling the NLP's functions failed ({str(exc).splitlines()[0][:120]}): uncompiled")
-        return None
+        return build_solver("rolldesign_elastic", "ipopt", nlp, self.options(False))
 
 
 #: Iterations of the SQP fast path before it gives up and IPOPT solves (a failing SQP is slow).

@@ -327,6 +327,13 @@ class Study:
                     f"case {case.name!r}: its tyre model ({tyre_kind(case.vehicle)}) differs from the study car's "
                     f"({kind}): give the [tyre] table in the study, a [case.tyre] only changes its keys"
                 )
+            tracks = [name for name in ("track_front", "track_rear") if name in case.changes]
+            if tracks and self.suspension is not None:
+                raise InputError(
+                    f"case {case.name!r}: sets {tracks[0]!r} on a car whose roll design comes from its suspension "
+                    "hardware (roll stiffness, roll centres and rates follow the track, theory section 12): not "
+                    "supported in a load case; give the other track in a study of its own"
+                )
             varied = [name for name in variables if name in VEHICLE_VARIABLES and name in case.changes]
             if varied:
                 raise InputError(
