@@ -103,7 +103,7 @@ def test_case_names_are_checked(tmp_path):
     path.write_text(text.replace('name = "driver"', 'name = "laden"'))
     with pytest.raises(rd.InputError, match=r"the name 'laden' is used twice"):
         load_study(path)
-    plain = f'car = "{SEDAN.as_posix()}"\n[variables]\nroll_damping = [1000, 9000]\n[[constraint]]\n'
+    plain = f'car = "{SEDAN.as_posix()}"\n[variables]\nroll_steer_rear = [0, 0.1]\n[[constraint]]\n'
     path.write_text(plain + 'metric = "roll_gradient"\nmax = 0.1\ncase = "laden"\n')
     with pytest.raises(rd.InputError, match=r"case 'laden': the study has no \[\[case\]\] tables"):
         load_study(path)
