@@ -45,6 +45,21 @@ def test_the_dc_yaw_gain_of_the_linearisation_is_the_incremental_gain_of_the_non
     assert rd.evaluate(vehicle, design, V, a_y)["yaw_rate_gain"] == pytest.approx(dc, rel=1e-10)
 
 
+@pytest.mark.parametrize("a_y", [2.0, 4.0])
+def test_the_dc_gain_identity_holds_for_a_magic_formula_car(a_y):
+    """The same identity with the tyres of a .tir file (MF 6.1): the linearisation reads each axle's local
+    cornering and camber stiffness from the Magic Formula curves at its solved loads and slips."""
+    vehicle, design = rd.load(SEDAN.parent / "sedan_mf.toml")
+    h = 1e-4
+    steer = [rd.evaluate(vehicle, design, V, a, metrics=["steer_angle"])["steer_angle"] for a in (a_y - h, a_y + h)]
+    incremental = (1 / V) / ((steer[1] - steer[0]) / (2 * h))
+    dc = state_space_at(vehicle, design, V, a_y).steady_state()["yaw_rate"]
+    assert dc == pytest.approx(incremental, rel=1e-7)
+    linear = rd.evaluate(vehicle, design, V, 0.0)["yaw_rate_gain"]
+    assert rd.evaluate(vehicle, design, V, a_y)["yaw_rate_gain"] == pytest.approx(dc, rel=1e-10)
+    assert dc < linear * (1 - 0.01)  # measured 6.91 -> 6.69 (2 m/s^2), 5.86 (4 m/s^2): re-linearised
+
+
 def test_at_zero_lateral_acceleration_everything_is_the_linear_model(car):
     vehicle, design = car
     tyres = rd.evaluate(vehicle, design, V, 0.0)
