@@ -8,7 +8,7 @@ import numpy as np
 from .encoding import Numbers
 from .epigraph import extra_bounds, full_start
 from .problem import Problem
-from .solvers import call_solver, snap, solver_stats
+from .solvers import call_solver, snap
 
 
 def elastic_design(problem: Problem, numbers: Numbers, z0: np.ndarray) -> np.ndarray | None:
@@ -17,9 +17,9 @@ def elastic_design(problem: Problem, numbers: Numbers, z0: np.ndarray) -> np.nda
     z0, lower, upper = numbers.bounds(z0)  # the variables no requirement depends on stay fixed
     x0 = np.concatenate([full_start(problem, z0, numbers.p), np.zeros(2 * nc)])
     extra_lower, extra_upper = extra_bounds(problem, 2 * nc)  # (a worst-case bound, then the slacks)
-    solver = problem.elastic_solver
     out, _ = call_solver(
-        solver,
+        problem,
+        "elastic_solver",
         x0=x0,
         p=numbers.p,
         lbx=[*lower, *extra_lower],
@@ -27,7 +27,7 @@ def elastic_design(problem: Problem, numbers: Numbers, z0: np.ndarray) -> np.nda
         lbg=numbers.lbg,
         ubg=numbers.ubg,
     )
-    if not solver_stats(solver)["success"]:
+    if not problem.fast("elastic_solver").stats()["success"]:
         return None
     z = np.asarray(out["x"]).ravel()[: len(z0)]
     return snap(z)

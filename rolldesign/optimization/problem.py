@@ -253,8 +253,9 @@ class Problem:
         return vehicles, ca.vertcat(*(design[name] for name in design_names))
 
     def fast(self, name: str) -> FastFunction:
-        """The Function attribute ``name`` (``car``, ``objective``, ``target_jacobian``) called through its
-        buffer (`rolldesign.model.fast_call`: numpy arrays, no casadi.DM conversion)."""
+        """The Function attribute ``name`` (``car``, ``objective``, ``target_jacobian``, a solver) called
+        through its buffer (`rolldesign.model.fast_call`: numpy arrays, no casadi.DM conversion; a solver's
+        statistics are the buffer's, ``fast(name).stats()``)."""
         calls = self.__dict__.setdefault("_fast_calls", {})
         if name not in calls:
             calls[name] = FastFunction(getattr(self, name))

@@ -10,7 +10,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..interrupts import deferred_interrupt
-from ..model.fast_call import FastFunction
 from ..output import silenced_output
 from .encoding import Numbers
 from .epigraph import extra_bounds, full_start
@@ -52,47 +51,31 @@ def fallback(sqp: Solve, ipopt: Solve) -> Solve:
     return ipopt
 
 
-def call_solver(solver, quiet: bool = True, **arguments) -> tuple[dict, float]:
-    """One call of a built nlpsol: its outputs and wall time [s].
+def call_solver(problem: Problem, name: str, quiet: bool = True, **arguments) -> tuple[dict, float]:
+    """One call of the built nlpsol ``name`` of ``problem`` (`Problem.fast`: through its buffer, ~0.6 ms
+    less per solve than converting to and from casadi.DM): its outputs and wall time [s].
 
     Ctrl-C is held during the call (CasADi would turn it into a failed solve). ``quiet`` discards what
     the solver prints: qpOASES' messages, and CasADi's warning after a failed solve ("Failed to
     calculate multipliers"); the Result reports the failure.
     """
-    fast = _fast(solver)
+    fast = problem.fast(name)
     with deferred_interrupt(), silenced_output() if quiet else nullcontext():
         tic = time.perf_counter()
         out = fast.named(**arguments)
         return out, time.perf_counter() - tic
 
 
-def solver_stats(solver) -> dict:
-    """The statistics of the last `call_solver` of ``solver`` in this thread."""
-    return _fast(solver).stats()
-
-
-_FAST: dict[int, FastFunction] = {}  # id(solver) -> its buffered call (the FastFunction keeps it alive)
-
-
-def _fast(solver) -> FastFunction:
-    """The solver called through its buffer (`rolldesign.model.fast_call`): ~0.6 ms less per solve
-    than converting its arguments to and from casadi.DM (issue 17)."""
-    fast = _FAST.get(id(solver))
-    if fast is None or fast.source is not solver:
-        fast = _FAST[id(solver)] = FastFunction(solver)
-    return fast
-
-
 def run_ipopt(problem: Problem, numbers: Numbers, z0: np.ndarray, verbose: bool, jit: bool = False) -> Solve:
     """One solve with `Problem.solver` (``jit``: its compiled twin where it builds)."""
-    solver = problem.verbose_solver if verbose else (jit and problem.jit_solver) or problem.solver
-    return _solve_of(problem, solver, *call_solver(solver, not verbose, **_arguments(problem, numbers, z0)))
+    name = "verbose_solver" if verbose else "jit_solver" if jit and problem.jit_solver else "solver"
+    return _solve_of(problem, name, *call_solver(problem, name, not verbose, **_arguments(problem, numbers, z0)))
 
 
 def run_sqp(problem: Problem, numbers: Numbers, z0: np.ndarray, jit: bool = False) -> Solve:
     """One solve with `Problem.sqp_solver` (``jit``: its compiled twin where it builds)."""
-    solver = (jit and problem.jit_sqp_solver) or problem.sqp_solver
-    solve = _solve_of(problem, solver, *call_solver(solver, **_arguments(problem, numbers, z0)))
+    name = "jit_sqp_solver" if jit and problem.jit_sqp_solver else "sqp_solver"
+    solve = _solve_of(problem, name, *call_solver(problem, name, **_arguments(problem, numbers, z0)))
     solve.solver = "sqpmethod"
     return solve
 
@@ -105,9 +88,9 @@ def _arguments(problem: Problem, numbers: Numbers, z0: np.ndarray) -> dict:
     return {"x0": x0, "p": numbers.p, "lbx": lbx, "ubx": ubx, "lbg": numbers.lbg, "ubg": numbers.ubg}
 
 
-def _solve_of(problem: Problem, solver, out: dict, elapsed: float) -> Solve:
+def _solve_of(problem: Problem, name: str, out: dict, elapsed: float) -> Solve:
     try:
-        stats = solver_stats(solver)
+        stats = problem.fast(name).stats()
     except RuntimeError as exc:  # CasADi 3.8's sqpmethod can end in a state its stats cannot name
         stats = {"return_status": f"unnamed solver state ({str(exc).splitlines()[-1].strip()})", "success": False}
         stats["iter_count"] = 0  # (not known; the fallback solves again)
