@@ -159,11 +159,12 @@ def _writes_through_output_py(method: ast.FunctionDef) -> bool:
 
 # ``x.to_csv(path)`` is a write (pandas' is not atomic); the package's own to_csv methods are exempt
 # only while every one of them that takes a path writes through output.py
-_OWN_TO_CSV_IS_ATOMIC = all(_writes_through_output_py(method) for _, method in _package_to_csv_methods())
+_TO_CSV_METHODS = _package_to_csv_methods()
+_OWN_TO_CSV_IS_ATOMIC = all(_writes_through_output_py(method) for _, method in _TO_CSV_METHODS)
 
 
 def test_the_package_s_own_to_csv_methods_write_through_output_py():
-    methods = _package_to_csv_methods()
+    methods = _TO_CSV_METHODS
     assert len(methods) >= 3  # Result, Sweep, the handling diagram
     assert [name for name, method in methods if not _writes_through_output_py(method)] == []
 

@@ -171,16 +171,21 @@ def test_rolldesign_compile_0_forces_the_replay(tmp_path, monkeypatch):
     assert not (tmp_path / "rolldesign").exists()
 
 
-def test_no_compiler_falls_back_with_one_line(tmp_path, monkeypatch, capsys, sedan):
-    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
-    monkeypatch.setenv("ROLLDESIGN_COMPILE", "1")
-    monkeypatch.setenv("CC", "false")  # answers nothing to --version
+def _falls_back_to_the_replay(monkeypatch, capsys, sedan) -> str:
+    """Bulk rows with the compiler set up by the caller equal the replay's; what was written to stderr."""
     monkeypatch.setattr(native, "_NOTED", set())
     bulk = native.BulkFunction(_function())
     vehicle, fields = _designs(sedan, 100)
     out = bulk.rows(*_rows(vehicle, fields))[0]
     np.testing.assert_array_equal(out, bulk.replay.rows(*_rows(vehicle, fields))[0])
-    err = capsys.readouterr().err
+    return capsys.readouterr().err
+
+
+def test_no_compiler_falls_back_with_one_line(tmp_path, monkeypatch, capsys, sedan):
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    monkeypatch.setenv("ROLLDESIGN_COMPILE", "1")
+    monkeypatch.setenv("CC", "false")  # answers nothing to --version
+    err = _falls_back_to_the_replay(monkeypatch, capsys, sedan)
     assert err.count("\n") == 1 and "no C compiler (false)" in err and "numpy replay" in err
 
 
@@ -193,12 +198,7 @@ def test_a_failing_compiler_falls_back_with_one_line(tmp_path, monkeypatch, caps
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
     monkeypatch.setenv("ROLLDESIGN_COMPILE", "1")
     monkeypatch.setenv("CC", str(fake))
-    monkeypatch.setattr(native, "_NOTED", set())
-    bulk = native.BulkFunction(_function())
-    vehicle, fields = _designs(sedan, 100)
-    out = bulk.rows(*_rows(vehicle, fields))[0]
-    np.testing.assert_array_equal(out, bulk.replay.rows(*_rows(vehicle, fields))[0])
-    err = capsys.readouterr().err
+    err = _falls_back_to_the_replay(monkeypatch, capsys, sedan)
     assert err.count("\n") == 1 and "failed (fakecc: error: no)" in err
     assert list((tmp_path / "cache" / "rolldesign").iterdir()) == []  # nothing half-built left
 
