@@ -31,6 +31,16 @@ the global maximum (T4), to within `PEAK_TOLERANCE` of the steady state when the
 When the bound cannot be met by `TAIL_MAX_TIME` (a car within a hair of its critical speed) the peak
 metrics are NaN (flag ``step_peaks_proven``). The grids only choose the Newton start, so the
 derivatives are those of the exact stationary point.
+
+**Grid values by the addition theorem (T5).** E_c and E_s of one factor solve the same linear ODE, so on
+a uniform grid t_k = t_0 + k h they advance by one 2x2 product (cos/cosh of a sum, any sign of kappa^2):
+
+    E_c(t + h) = E_c(h) E_c(t) - kappa^2 E_s(h) E_s(t),   E_s(t + h) = E_s(h) E_c(t) + E_c(h) E_s(t)     (T5)
+
+from the exact values at t_0 and h: four products a point instead of three exponentials, a sine and a
+cosine (the step graph had ~3,300 transcendental calls, ~2/3 of its bulk time). The recurrence's
+rounding grows like k eps (a few 1e-14 over a grid), far below `PEAK_TOLERANCE`; the Newton steps and
+the reported values use the exact closed form.
 """
 
 from __future__ import annotations
@@ -85,6 +95,19 @@ def _modal(factor, t):
     return e_c, e_s, k2
 
 
+def grid_basis(factor, start, h, points: int) -> list[tuple]:
+    """`_modal` values (E_c, E_s, kappa^2) at start + k h, k = 1..points, by the addition theorem T5 from
+    the exact values at ``start`` (the number 0.0: E_c = 1, E_s = 0) and at ``h``."""
+    step_c, step_s, k2 = _modal(factor, h)
+    cross = k2 * step_s
+    e_c, e_s = (1.0, 0.0) if isinstance(start, float) and start == 0.0 else _modal(factor, start)[:2]
+    values = []
+    for _ in range(points):
+        e_c, e_s = step_c * e_c - cross * e_s, step_s * e_c + step_c * e_s
+        values.append((e_c, e_s, k2))
+    return values
+
+
 def _term(alpha, beta, factor, basis):
     """(y, dy/dt, d2y/dt2) of the step response of (alpha s + beta)/(s^2 + b s + c) from `_modal` values (T1)."""
     b, c = factor
@@ -112,6 +135,10 @@ class StepOutput:
     def basis(self, t):
         """The modal functions of both factors at t (shared by every output with the same modes)."""
         return _modal(self.yaw, t), _modal(self.roll, t)
+
+    def grid_bases(self, start, h, points: int) -> list[tuple]:
+        """`basis` at start + k h, k = 1..points (T5: `grid_basis`)."""
+        return list(zip(grid_basis(self.yaw, start, h, points), grid_basis(self.roll, start, h, points)))
 
     def normalised(self, t, basis=None):
         """(y, y', y'') / y_ss at time t [s]."""
@@ -170,17 +197,18 @@ def _shortest_period(yaw, roll) -> Expr:
     return 2 * math.pi / ca.fmax(ca.fmax(kappa[0], kappa[1]), 1e-12)
 
 
-def search_grids(yaw, roll) -> list[tuple[list, Expr]]:
-    """The first search window split in two uniform grids [(times, step)]: `GRID_POINTS` over the first
-    `EARLY_PERIODS` periods of the fastest oscillation (at least 10 points a period, so the first and
-    largest swing of a lightly damped mode is not stepped over), then `GRID_POINTS` to the window's end."""
+def search_grids(yaw, roll) -> list[tuple[list, Expr, Expr | float]]:
+    """The first search window split in two uniform grids [(times, step, start)], times = start + k step,
+    k = 1..`GRID_POINTS`: over the first `EARLY_PERIODS` periods of the fastest oscillation (at least 10
+    points a period, so the first and largest swing of a lightly damped mode is not stepped over), then
+    to the window's end."""
     window, _ = time_grid(yaw, roll)
     end = window[-1]
     early = ca.fmin(EARLY_PERIODS * _shortest_period(yaw, roll), end)
     h1, h2 = early / GRID_POINTS, (end - early) / GRID_POINTS
     return [
-        ([h1 * k for k in range(1, GRID_POINTS + 1)], h1),
-        ([early + h2 * k for k in range(1, GRID_POINTS + 1)], h2),
+        ([h1 * k for k in range(1, GRID_POINTS + 1)], h1, 0.0),
+        ([early + h2 * k for k in range(1, GRID_POINTS + 1)], h2, early),
     ]
 
 
@@ -268,32 +296,32 @@ def global_peaks(outputs: list[StepOutput]) -> tuple[list[tuple[Expr, Expr]], Ex
     segments = search_grids(yaw, roll)
     values = [[] for _ in outputs]  # per output, one list of values per segment
 
-    def search(grid):
-        bases = [outputs[0].basis(t) for t in grid]
+    def search(grid, h, start):
+        bases = outputs[0].grid_bases(start, h, len(grid))  # (T5)
         for k, o in enumerate(outputs):
             values[k].append([o.normalised(t, b)[0] for t, b in zip(grid, bases)])
 
-    for grid, _ in segments:
-        search(grid)
+    for segment in segments:
+        search(*segment)
     first = [_best(segments, v) for v in values]
     margins = [ca.fmax(best[1] - 1, PEAK_TOLERANCE) for best in first]
     start = segments[-1][0][-1]
     end = tail_time(outputs, margins, start)
     tail_h = (end - start) / TAIL_GRID_POINTS
-    segments.append(([start + tail_h * k for k in range(1, TAIL_GRID_POINTS + 1)], tail_h))
-    search(segments[-1][0])
+    segments.append(([start + tail_h * k for k in range(1, TAIL_GRID_POINTS + 1)], tail_h, start))
+    search(*segments[-1])
     proven = ca.SX(1)
     for output, margin in zip(outputs, margins):
         proven = ca.logic_and(proven, output.tail_bound(end) <= margin * (1 + 1e-9))
     peaks = [refine_peak(output, _best(segments, v), proven) for output, v in zip(outputs, values)]
-    times = [t for grid, _ in segments for t in grid]
+    times = [t for grid, _, _ in segments for t in grid]
     return peaks, proven, (times, [[y for segment in v for y in segment] for v in values])
 
 
 def _best(segments, values) -> tuple[Expr, Expr, Expr]:
-    """(t, y, h) of the largest value over grid segments (each with its own step h)."""
+    """(t, y, h) of the largest value over grid segments (times, step h, start)."""
     best = None
-    for (grid, h), v in zip(segments, values):
+    for (grid, h, _), v in zip(segments, values):
         found = best_on(grid, v, h)
         if best is None:
             best = found
