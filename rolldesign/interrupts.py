@@ -12,6 +12,11 @@ import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 
+try:  # the C functions under `signal` (without its enum conversions: ~1 us a call instead of ~8 us)
+    import _signal as _raw_signal
+except ImportError:  # pragma: no cover - another Python implementation
+    _raw_signal = signal
+
 
 @contextmanager
 def deferred_interrupt() -> Iterator[None]:
@@ -23,15 +28,15 @@ def deferred_interrupt() -> Iterator[None]:
     main thread, or when SIGINT is not Python's default handler, nothing changes.
     """
     if threading.current_thread() is not threading.main_thread() or (
-        signal.getsignal(signal.SIGINT) is not signal.default_int_handler
+        _raw_signal.getsignal(signal.SIGINT) is not signal.default_int_handler
     ):
         yield
         return
     received: list[int] = []
-    signal.signal(signal.SIGINT, lambda signum, frame: received.append(signum))
+    _raw_signal.signal(signal.SIGINT, lambda signum, frame: received.append(signum))
     try:
         yield
     finally:
-        signal.signal(signal.SIGINT, signal.default_int_handler)
+        _raw_signal.signal(signal.SIGINT, signal.default_int_handler)
     if received:
         raise KeyboardInterrupt

@@ -29,24 +29,35 @@ def output_folder(path: str | Path) -> Path:
 @contextmanager
 def silenced_output() -> Iterator[None]:
     """Discard, meanwhile, what C libraries write to file descriptors 1 and 2 and what CasADi writes
-    through Python's ``sys.stdout`` / ``sys.stderr`` (not thread-safe)."""
+    through Python's ``sys.stdout`` / ``sys.stderr`` (not thread-safe). The null device is opened once a
+    process (a solve is silenced every time: ~10 us of system calls, not ~60)."""
     sys.stdout.flush()
     sys.stderr.flush()
+    null, discard = _null_device()
     saved = [os.dup(1), os.dup(2)]
-    null = os.open(os.devnull, os.O_WRONLY)
     streams = sys.stdout, sys.stderr
     try:
         os.dup2(null, 1)
         os.dup2(null, 2)
-        with open(os.devnull, "w") as discard:
-            sys.stdout = sys.stderr = discard
-            yield
+        sys.stdout = sys.stderr = discard
+        yield
     finally:
         sys.stdout, sys.stderr = streams
         os.dup2(saved[0], 1)
         os.dup2(saved[1], 2)
-        for fd in (*saved, null):
+        for fd in saved:
             os.close(fd)
+
+
+_NULL: dict[int, tuple[int, Any]] = {}  # process id -> (null device descriptor, its text stream)
+
+
+def _null_device() -> tuple[int, Any]:
+    """This process's open null device: a descriptor and a text stream (a forked child opens its own)."""
+    pid = os.getpid()
+    if pid not in _NULL:
+        _NULL[pid] = os.open(os.devnull, os.O_WRONLY), open(os.devnull, "w")  # noqa: SIM115 (kept open)
+    return _NULL[pid]
 
 
 def write_atomic(path: str | Path, data: bytes | str) -> Path:

@@ -180,7 +180,13 @@ class _Validated:
         if batch:
             names = self.field_names()
             batch_shape(*(getattr(self, name) for name in names), names=tuple(f"{section}.{n}" for n in names))
+        object.__setattr__(self, "_batch", batch)  # (not a field: equality and hashing ignore it)
         self._check_consistency()
+
+    @property
+    def is_batch(self) -> bool:
+        """True when a numeric field is a numpy array (many cars at once, for bulk `rolldesign.evaluate`)."""
+        return self._batch
 
     def _check_consistency(self) -> None:
         pass

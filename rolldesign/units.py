@@ -96,6 +96,8 @@ def to_si(value: object, unit: str, field: str) -> float:
     InputError
         For booleans, non-numbers, unparsable strings, wrong dimensions and NaN/inf.
     """
+    if type(value) is float and math.isfinite(value):  # the common case, without the ABC checks below
+        return value
     if isinstance(value, bool) or not isinstance(value, (numbers.Real, str)):
         raise InputError(f"{field} = {value!r}: expected a number (SI, {unit}) or a unit string")
     if isinstance(value, str):

@@ -91,3 +91,37 @@ def test_without_compilation_jit_falls_back_with_one_line(monkeypatch, capsys):
     assert err.count("\n") == 1 and "jit:" in err and "uncompiled" in err
     plain = optimize(study)
     assert result.objective == plain.objective and result.design == plain.design
+
+
+def test_reads_at_one_operating_point_share_one_graph_and_give_the_same_nlp():
+    """Reads at the same (speed, lateral acceleration, load case) use one parameter and one graph (the
+    default study's three exact-model reads at 100 km/h: one modal factorisation, not three); the NLP
+    and its Jacobian are those of the NLP with a graph per read, at random designs."""
+    import dataclasses
+
+    import casadi as ca
+    import numpy as np
+
+    from rolldesign.optimization.case_reads import expanded
+
+    study = expanded(load_study(DEFAULT_STUDY))
+    structure = structure_of(study)
+    # understeer, yaw damping, overshoot, roll gradient, yaw frequency at 100 km/h; inner wheel loads at 0.8 g
+    assert structure.shared_points == (0, 0, 0, 0, 0, 5, 5)
+    shared = problem_module.Problem(structure)
+    separate = problem_module.Problem(dataclasses.replace(structure, shared_points=()))
+    numbers = numbers_of(study, shared)
+    z = np.random.default_rng(3).uniform(0, 1, (len(study.variables), 20))
+
+    def values(problem):
+        fg = ca.vertcat(problem.f, problem.g)
+        function = ca.Function("fg", [problem.z, problem.params.vector], [fg, ca.jacobian(fg, problem.z)])
+        out = function.map(z.shape[1])(z, numbers.p)
+        return [np.asarray(x) for x in out]
+
+    for a, b in zip(values(shared), values(separate)):
+        assert np.isfinite(a).mean() > 0.9
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-14)
+    assert shared.g.numel() == separate.g.numel()
+    nodes = [ca.Function("g", [p.z, p.params.vector], [p.g]).n_instructions() for p in (shared, separate)]
+    assert nodes[0] < 0.6 * nodes[1]

@@ -165,3 +165,62 @@ def test_the_step_metrics_have_finite_derivatives_wherever_they_are_finite():
     overshoot = [c.metric for c in study.constraints].index("yaw_rate_overshoot")
     assert finite.mean() > 0.9 and (g[overshoot] == 0).sum() >= 10  # responses without overshoot among them
     assert np.isfinite(j[finite]).all()
+
+
+@pytest.mark.parametrize(
+    ("b", "c"),
+    [
+        (2.0, 40.0),  # oscillatory
+        (0.05, 100.0),  # lightly damped: 100 grid points over ~16 periods
+        (12.0, 20.0),  # a real pair
+        (2 * math.sqrt(30.0) * (1 + 1e-9), 30.0),  # critically damped to 1e-9 (the series branch)
+        (2 * math.sqrt(30.0) * (1 - 1e-9), 30.0),
+    ],
+)
+@pytest.mark.parametrize("start", [0.0, 3.7])
+def test_the_grid_recurrence_T5_matches_the_matrix_exponential(b, c, start):
+    """The search grids' E_c, E_s by the addition theorem (T5) against scipy's matrix exponential of the
+    factor's companion matrix: e^(At) = [[E_c + sigma E_s, E_s], [-c E_s, E_c - sigma E_s]]."""
+    from scipy.linalg import expm
+
+    h, points = 0.0371, step.GRID_POINTS
+    x = ca.SX.sym("x", 2)
+    grid = step.grid_basis((x[0], x[1]), start if start == 0.0 else ca.SX(start), h, points)
+    values = np.asarray(ca.Function("g", [x], [ca.vertcat(*(v for e_c, e_s, _ in grid for v in (e_c, e_s)))])([b, c]))
+    companion = np.array([[0.0, 1.0], [-c, -b]])
+    for k in range(points):
+        phi = expm(companion * (start + (k + 1) * h))
+        e_s = phi[0, 1]
+        e_c = phi[0, 0] - b / 2 * e_s
+        assert values[2 * k, 0] == pytest.approx(e_c, rel=1e-11, abs=1e-13)
+        assert values[2 * k + 1, 0] == pytest.approx(e_s, rel=1e-11, abs=1e-13)
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True)
+@given(random_cars())
+def test_the_step_metric_derivatives_match_finite_differences(car):
+    """The step metrics' exact derivatives (Newton from a start rounded by floor, whose derivative is 0:
+    docs/transient.md T5) against central differences of `evaluate` in each roll-design field."""
+    from rolldesign.model.compiled import compiled_model
+    from rolldesign.model.symbols import design_values, vehicle_values
+
+    vehicle, design = car
+    names = ("yaw_rate_response_time", "yaw_rate_peak_time", "yaw_rate_overshoot", "roll_angle_overshoot")
+    speed = 25.0
+    values = rd.evaluate(vehicle, design, speed, metrics=list(names))
+    assume(all(math.isfinite(values[n]) for n in names) and values["yaw_rate_overshoot"] > 1e-3)
+    assume(values["roll_angle_overshoot"] > 1e-3)
+    function = compiled_model("linear").subset(names)
+    inputs = function.sx_in()
+    jacobian = ca.Function("j", inputs, [ca.jacobian(function.call(inputs)[0], inputs[1])])
+    exact = np.asarray(jacobian(vehicle_values(vehicle), design_values(design), speed, 0.0, []))
+    scales = [max(abs(getattr(design, field)), 0.01) for field in rd.Design.field_names()]
+    central = np.zeros_like(exact)
+    for j, (field, scale) in enumerate(zip(rd.Design.field_names(), scales)):
+        base, delta = getattr(design, field), 1e-6 * scale
+        up = rd.evaluate(vehicle, design.replace(**{field: base + delta}), speed, metrics=list(names))
+        down = rd.evaluate(vehicle, design.replace(**{field: base - delta}), speed, metrics=list(names))
+        central[:, j] = [(up[n] - down[n]) / (2 * delta) for n in names]
+    exact, central = exact * scales, central * scales  # sensitivities to a relative change of each field
+    for i, name in enumerate(names):
+        assert np.abs(exact[i] - central[i]).max() <= 1e-5 * np.abs(exact[i]).max(), name

@@ -187,9 +187,9 @@ def evaluate(
     kind = tyre_kind(vehicle)
     wanted = wanted_metrics(kind, metrics)
     rows = (vehicle_values(vehicle), design_values(design), tyre_values(vehicle))
-    values = (speed, a_y, *(x for row in rows for x in row))
-    shape = batch_shape(*values)
-    batch = any(isinstance(x, np.ndarray) for x in values)  # (a 1-element array is a batch of one)
+    # (a 1-element array is a batch of one)
+    batch = vehicle.is_batch or design.is_batch or any(isinstance(x, np.ndarray) for x in (speed, a_y, *rows[2]))
+    shape = batch_shape(speed, a_y, *(x for row in rows for x in row)) if batch else ()
     raw, residuals = _raw(kind, rows, speed, a_y, _needed(kind, wanted), batch, progress, out)
     flags = compute_flags(raw, kind, wanted, speed, residuals, a_y, batch)
     if batch:

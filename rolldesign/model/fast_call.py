@@ -57,7 +57,9 @@ class FastFunction:
     def __call__(self, *values: float | Sequence[float] | np.ndarray) -> list[np.ndarray]:
         _, trigger, inputs, outputs = self._buffers()
         for array, value in zip(inputs, values, strict=True):
-            array[:] = np.ravel(value, order="F") if np.ndim(value) > 1 else value
+            # (np.ndim of a list would convert it once more: only arrays can have more than one dimension
+            # here, a nested sequence is not an input these Functions take)
+            array[:] = value.ravel(order="F") if isinstance(value, np.ndarray) and value.ndim > 1 else value
         trigger()
         return [array.reshape(shape, order="F") for array, shape in zip((a.copy() for a in outputs), self._shapes)]
 

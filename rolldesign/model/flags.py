@@ -130,7 +130,7 @@ def raise_for_steady_state(a_y: float, raw: dict, flags: dict) -> None:
 
 def _blank(raw: dict[str, Any], names, keep) -> None:
     """Set the metrics ``names`` in ``raw`` to NaN where ``keep`` is False (floats or arrays)."""
-    if np.all(keep):
+    if keep is True or keep is np.True_ or np.all(keep):  # (one car: a bool, without numpy's reduction)
         return
     drop = ~np.asarray(keep)
     for name in names:

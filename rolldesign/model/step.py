@@ -226,6 +226,22 @@ def tail_time(outputs, margins, start) -> Expr:
     return T
 
 
+#: Newton starts are rounded down to this step [s] (`frozen_start`).
+START_RESOLUTION = 2.0**-40
+
+
+def frozen_start(t) -> Expr:
+    """A Newton start t rounded down to `START_RESOLUTION` (~1e-12 s) by floor, whose derivative is 0.
+
+    Where the search grids put the start only chooses the root Newton converges to; the root's derivative
+    is the implicit one, which the Newton steps from a constant start reach at convergence (T4). A start
+    that carries its own derivative (through the grid step, the tail time T* and the selection over ~400
+    grid points) adds nothing at convergence but a derivative graph several times the size of the
+    metric's (the optimiser's Hessian).
+    """
+    return ca.floor(t / START_RESOLUTION) * START_RESOLUTION
+
+
 def best_on(grid, values, h):
     """(t, y, h) of the largest value on a grid (the first one of equal values)."""
     best_t, best_y = grid[0], values[0]
@@ -238,7 +254,7 @@ def best_on(grid, values, h):
 def refine_peak(output: StepOutput, best, proven) -> tuple[Expr, Expr]:
     """(peak time [s], overshoot [-]) from the best grid point (t, y, h): safeguarded Newton on dy/dt = 0
     within t +- h (T4); NaN where the tail bound is not ``proven``."""
-    best_t, _, h = best
+    best_t, _, h = (frozen_start(x) for x in best)
     lo, hi = best_t - h, best_t + h
     t = best_t
     for _ in range(NEWTON_STEPS):
@@ -266,9 +282,10 @@ def crossing_time(output: StepOutput, grid, values, level: float) -> Expr:
         found_lo, found_hi = ca.if_else(first, previous_t, found_lo), ca.if_else(first, t, found_hi)
         found = ca.if_else(first, 1, found)
         previous_t, previous_y = t, y
+    found_lo, found_hi = frozen_start(found_lo), frozen_start(found_hi)
     y_lo, y_hi = output.normalised(found_lo)[0], output.normalised(found_hi)[0]
     rise = y_hi - y_lo  # > 0 where found; the guards below keep 0/0 (not found) out of the derivatives
-    t = found_lo + (level - y_lo) / ca.if_else(found == 1, rise, 1) * (found_hi - found_lo)
+    t = frozen_start(found_lo + (level - y_lo) / ca.if_else(found == 1, rise, 1) * (found_hi - found_lo))
     for _ in range(NEWTON_STEPS):
         y, dy, _ = output.normalised(t)
         t = ca.fmin(ca.fmax(t - (y - level) / ca.if_else(dy != 0, dy, 1), found_lo), found_hi)
@@ -304,7 +321,10 @@ def global_peaks(outputs: list[StepOutput]) -> tuple[list[tuple[Expr, Expr]], Ex
     for segment in segments:
         search(*segment)
     first = [_best(segments, v) for v in values]
-    margins = [ca.fmax(best[1] - 1, PEAK_TOLERANCE) for best in first]
+    # p_1 re-evaluated in closed form at the best grid time, not taken from the grid: the grid values then
+    # reach the result only through comparisons (derivative 0), so the derivatives (and the optimiser's
+    # Hessian) skip the ~400 grid points (T5 note)
+    margins = [ca.fmax(output.normalised(best[0])[0] - 1, PEAK_TOLERANCE) for output, best in zip(outputs, first)]
     start = segments[-1][0][-1]
     end = tail_time(outputs, margins, start)
     tail_h = (end - start) / TAIL_GRID_POINTS

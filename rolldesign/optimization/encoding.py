@@ -43,7 +43,16 @@ def structure_of(study: Study) -> Structure:
         objective_cases=objective_cases(study),
         worst_case=study.objective.worst_case,
         suspension=study.suspension if any(is_hardware_variable(v.name) for v in study.variables) else None,
+        shared_points=_shared_points(study),
     )
+
+
+def _shared_points(study: Study) -> tuple[int, ...]:
+    """Per read, the index of the first read at the same (speed, lateral acceleration, load case); ()
+    when no two reads share one."""
+    keys = [(point.speed or DEFAULT_SPEED, point.lateral_acceleration or 0.0, case) for _, point, case in reads(study)]
+    first = tuple(keys.index(key) for key in keys)
+    return first if first != tuple(range(len(keys))) else ()
 
 
 def reads(study: Study) -> list[tuple[str, OperatingPoint, str]]:

@@ -66,6 +66,10 @@ class Structure:
     #: The car's hardware when the study varies some of it (its fixed quantities are constants of the
     #: NLP, theory section 12); None otherwise, so that cars without hardware variables share solvers.
     suspension: Suspension | None = None
+    #: Per read (in `reads` order), the first read at the same operating point and load case: reads that
+    #: share a point read one graph (the modal factorisation at 100 km/h once, not once per metric read
+    #: there); () for none shared.
+    shared_points: tuple[int, ...] = ()
 
     @property
     def reads(self) -> tuple[tuple[str, int], ...]:
@@ -150,8 +154,9 @@ class Problem:
         def metric(name: str, i: int | None, speed=None, lateral_acceleration=None, case: int | None = None):
             """Metric ``name`` at read i's point and case (or at the given point, in ``case``)."""
             case = read_cases[i] if case is None else case
-            speed = P["speed"][i] if speed is None else speed
-            a_y = P["lateral_acceleration"][i] if lateral_acceleration is None else lateral_acceleration
+            point = structure.shared_points[i] if structure.shared_points and i is not None else i
+            speed = P["speed"][point] if speed is None else speed
+            a_y = P["lateral_acceleration"][point] if lateral_acceleration is None else lateral_acceleration
             return model.subset((name,))(vehicles[case], design, speed, a_y, tyres[case])
 
         target_values = [metric(name, i) for i, name in enumerate(structure.targets)]
@@ -217,6 +222,8 @@ class Problem:
             self.guard_labels.append(label)
             self.guard_lower.append(lower)
         self.f, self.g = f, ca.vertcat(*g)
+        if structure.shared_points:  # merge the copies of one graph that reads at a shared point made
+            self.f, self.g = ca.cse([self.f, self.g])
         self.n_constraints = nc
         self.target_jacobian = ca.Function(
             "target_jacobian", [z, P.vector], [ca.jacobian(ca.vertcat(*residuals), z) if residuals else ca.SX(0, n)]
