@@ -68,8 +68,8 @@ FLAGS = (
 TOLERANCE = 1e-9
 #: Seconds a build is expected to take: a fixed part and a part per instruction of the graph (measured
 #: with gcc 12 on these 2-core machines: 0.6 s for the 210 instructions of the steady-state metrics,
-#: ~30 s for the ~28,000 of all metrics with the transient ones).
-BUILD_SECONDS = (0.5, 1.0e-3)
+#: 60 s for the 33,132 of all metrics with the transient ones, `benchmarks/bulk.py`).
+BUILD_SECONDS = (0.5, 1.8e-3)
 #: Seconds the numpy replay is expected to take per instruction and call (ufunc overhead) and per
 #: instruction and design (measured with `benchmarks/bulk.py`: ~10^7 designs/s for 210 instructions).
 REPLAY_SECONDS = (1.5e-6, 4.0e-10)
@@ -239,7 +239,7 @@ class BulkFunction:
     at hand (estimated: `REPLAY_SECONDS`), reaches the time a build is expected to take
     (`BUILD_SECONDS`): a small job never waits for a long build, and a process that keeps
     evaluating stops paying for the replay once it has paid as much as the build (at most twice the
-    better choice made in hindsight). The transient graph (~30 s to build) is so built after ~10^6
+    better choice made in hindsight). The transient graph (~60 s to build) is so built after ~10^6
     designs, the steady-state one (~0.6 s) after ~10^6 / 0.1 s of replay. ``ROLLDESIGN_COMPILE=1``
     builds on first use, ``0`` never uses compiled code.
     """
