@@ -23,6 +23,7 @@ from scipy.optimize import minimize
 
 import rolldesign as rd
 from rolldesign.optimization import Target, load_study, optimize
+from rolldesign.optimization.case_reads import expanded
 from rolldesign.optimization.encoding import numbers_of, structure_of
 from rolldesign.optimization.problem import problem_for
 
@@ -206,7 +207,9 @@ def exact_default_study(solves: int = 5) -> dict:
         times.append(time.perf_counter() - tic)
         assert result.success, result.message
         solvers.add(result.solver)
+    problem = problem_for(structure_of(expanded(study)))
     return {
+        "exact_default_hessian_instructions": problem.sqp_solver.get_function("nlp_hess_l").n_instructions(),
         "exact_default_first_optimize_s": first,
         "exact_default_optimize_median_ms": statistics.median(times) * 1e3,
         "exact_default_solvers_used": sorted(solvers),

@@ -68,7 +68,8 @@ def markdown(summary: dict) -> str:
             "the bundled default study (exact 3-DOF step response, since issue 13), `optimize()`",
             f"{p['exact_default_optimize_median_ms']:.0f} ms a re-solve; the first "
             f"{p['exact_default_first_optimize_s']:.1f} s (symbolic build)",
-            "the step-peak graph (~28,000 instructions) and its Hessian in CasADi's SX virtual machine",
+            f"the exact Hessian of the step-response NLP ({p['exact_default_hessian_instructions'] / 1e6:.2f} "
+            "million instructions; one graph per operating point) in CasADi's SX virtual machine",
         ),
         (
             "issue 17's NLP with `jit=True` (compiled NLP functions)",
