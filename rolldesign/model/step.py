@@ -140,6 +140,17 @@ class StepOutput:
         """`basis` at start + k h, k = 1..points (T5: `grid_basis`)."""
         return list(zip(grid_basis(self.yaw, start, h, points), grid_basis(self.roll, start, h, points)))
 
+    def grid_values(self, bases) -> list:
+        """y / y_ss at the grid points of `grid_bases` (the value alone, the same operations as `normalised`
+        with the coefficients formed once: a fraction of the symbolic work of ~400 `normalised` calls)."""
+        (sigma1, k1), (sigma2, k2) = ((b / 2, c) for b, c in (self.yaw, self.roll))
+        p1, q1 = self.beta1 / k1, self.alpha1 - self.beta1 * sigma1 / k1
+        p2, q2 = self.beta2 / k2, self.alpha2 - self.beta2 * sigma2 / k2
+        return [
+            (p1 * (1 - yaw[0]) + q1 * yaw[1] + (p2 * (1 - roll[0]) + q2 * roll[1])) / self.steady
+            for yaw, roll in bases
+        ]
+
     def normalised(self, t, basis=None):
         """(y, y', y'') / y_ss at time t [s]."""
         yaw_basis, roll_basis = basis if basis is not None else self.basis(t)
@@ -316,7 +327,7 @@ def global_peaks(outputs: list[StepOutput]) -> tuple[list[tuple[Expr, Expr]], Ex
     def search(grid, h, start):
         bases = outputs[0].grid_bases(start, h, len(grid))  # (T5)
         for k, o in enumerate(outputs):
-            values[k].append([o.normalised(t, b)[0] for t, b in zip(grid, bases)])
+            values[k].append(o.grid_values(bases))
 
     for segment in segments:
         search(*segment)
