@@ -125,3 +125,32 @@ def test_reads_at_one_operating_point_share_one_graph_and_give_the_same_nlp():
     assert shared.g.numel() == separate.g.numel()
     nodes = [ca.Function("g", [p.z, p.params.vector], [p.g]).n_instructions() for p in (shared, separate)]
     assert nodes[0] < 0.6 * nodes[1]
+
+
+def test_a_jit_too_long_to_build_is_skipped_with_one_line_unless_forced(monkeypatch, capsys, tmp_path):
+    """A jit whose build is expected to take longer than `JIT_LIMIT` (the exact-model studies: ~200 s)
+    is not built: one line says so and the solve is the uncompiled one; ROLLDESIGN_COMPILE=1 builds it."""
+    from rolldesign.optimization import solver_builds
+
+    if native.compiler() is None:
+        pytest.skip("no C compiler (cc / $CC) on this machine")
+    monkeypatch.setattr(problem_module, "_PROBLEMS", {})
+    monkeypatch.setattr(native, "_NOTED", set())
+    monkeypatch.chdir(tmp_path)
+    study = load_study(STUDIES / "understeer_and_damping.toml")
+    plain = optimize(study)
+    problem = problem_module.problem_for(structure_of(study))
+    size = solver_builds.nlp_instructions(problem.sqp_solver)
+    assert 1000 < size < 20_000  # a steady-state NLP: ~1 s to build
+    expected = solver_builds.JIT_SECONDS[0] + solver_builds.JIT_SECONDS[1] * size
+    monkeypatch.setattr(solver_builds, "JIT_LIMIT", expected / 2)  # as if it were a long build
+    skipped = optimize(study, jit=True)
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "jit:" in err and f"{size:,} instructions" in err and "uncompiled" in err
+    assert problem.jit_sqp_solver is None
+    assert skipped.objective == plain.objective and skipped.design == plain.design  # the same solver ran
+    monkeypatch.setattr(problem_module, "_PROBLEMS", {})
+    monkeypatch.setenv("ROLLDESIGN_COMPILE", "1")
+    forced = optimize(study, jit=True)
+    assert problem_module.problem_for(structure_of(study)).jit_sqp_solver is not None
+    assert forced.objective == pytest.approx(plain.objective, rel=1e-9)

@@ -147,8 +147,7 @@ class StepOutput:
         p1, q1 = self.beta1 / k1, self.alpha1 - self.beta1 * sigma1 / k1
         p2, q2 = self.beta2 / k2, self.alpha2 - self.beta2 * sigma2 / k2
         return [
-            (p1 * (1 - yaw[0]) + q1 * yaw[1] + (p2 * (1 - roll[0]) + q2 * roll[1])) / self.steady
-            for yaw, roll in bases
+            (p1 * (1 - yaw[0]) + q1 * yaw[1] + (p2 * (1 - roll[0]) + q2 * roll[1])) / self.steady for yaw, roll in bases
         ]
 
     def normalised(self, t, basis=None):

@@ -330,13 +330,15 @@ class Problem:
 
     @cached_property
     def jit_sqp_solver(self) -> ca.Function | None:
-        """`sqp_solver` with the NLP's functions compiled (`jit_options`); None where that cannot be."""
-        return build_jit_solver("rolldesign_study_sqp_jit", "sqpmethod", self._nlp, self.sqp_options())
+        """`sqp_solver` with the NLP's functions compiled (`jit_options`); None where that cannot be or would
+        take more than `solver_builds.JIT_LIMIT` to build."""
+        return build_jit_solver("rolldesign_study_sqp_jit", "sqpmethod", self._nlp, self.sqp_options(), self.sqp_solver)
 
     @cached_property
     def jit_solver(self) -> ca.Function | None:
-        """`solver` (IPOPT) with the NLP's functions compiled (`jit_options`); None where that cannot be."""
-        return build_jit_solver("rolldesign_study_jit", "ipopt", self._nlp, self.options(False))
+        """`solver` (IPOPT) with the NLP's functions compiled (`jit_options`); None where that cannot be or
+        would take more than `solver_builds.JIT_LIMIT` to build."""
+        return build_jit_solver("rolldesign_study_jit", "ipopt", self._nlp, self.options(False), self.solver)
 
     @cached_property
     def elastic_solver(self) -> ca.Function:

@@ -51,12 +51,40 @@ def _stray_sources() -> set[Path]:
     return set(Path.cwd().glob("jit_tmp*.c"))
 
 
-def build_jit_solver(name: str, plugin: str, nlp: dict, options: dict) -> ca.Function | None:
-    """`build_solver` with `jit_options`; None (with a one-line note on stderr) where it cannot build."""
+#: Seconds the jit is expected to take: a fixed part and a part per instruction of the NLP's functions
+#: (gcc -O1 on these 2-core machines: 0.8 s for issue 17's NLP, 2,807 instructions; 207 s for the
+#: default study's exact-model NLP, 378,151, whose solve it then takes from 18 to 10 ms).
+JIT_SECONDS = (0.3, 5.5e-4)
+#: A jit expected to take longer than this [s] is not built: a one-line note, and the solve runs
+#: uncompiled (``ROLLDESIGN_COMPILE=1`` builds it whatever its size).
+JIT_LIMIT = 60.0
+_NLP_FUNCTIONS = ("nlp_f", "nlp_g", "nlp_fg", "nlp_grad", "nlp_grad_f", "nlp_jac_g", "nlp_jac_fg", "nlp_hess_l")
+
+
+def nlp_instructions(solver: ca.Function) -> int:
+    """The instructions of a built solver's NLP functions (objective, constraints, their derivatives)."""
+    return sum(solver.get_function(n).n_instructions() for n in _NLP_FUNCTIONS if solver.has_function(n))
+
+
+def build_jit_solver(
+    name: str, plugin: str, nlp: dict, options: dict, uncompiled: ca.Function | None = None
+) -> ca.Function | None:
+    """`build_solver` with `jit_options`; None (with a one-line note on stderr) where it cannot build, or
+    where the build is expected to take more than `JIT_LIMIT` (estimated from ``uncompiled``, the same
+    solver built without the jit, by `JIT_SECONDS`), unless ``ROLLDESIGN_COMPILE=1``."""
     jit = jit_options()
     if jit is None:
         native.note("jit: no C compiler (or ROLLDESIGN_COMPILE=0): the NLP's functions run uncompiled")
         return None
+    if uncompiled is not None and native.mode() != "1":
+        size = nlp_instructions(uncompiled)
+        seconds = JIT_SECONDS[0] + JIT_SECONDS[1] * size
+        if seconds > JIT_LIMIT:
+            native.note(
+                f"jit: the NLP's functions ({size:,} instructions) would take ~{seconds:.0f} s to compile, more "
+                f"than {JIT_LIMIT:.0f} s: they run uncompiled (ROLLDESIGN_COMPILE=1 compiles them)"
+            )
+            return None
     before = _stray_sources()
     try:
         return build_solver(name, plugin, nlp, {**options, **jit}, quiet=True)
