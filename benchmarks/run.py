@@ -74,7 +74,8 @@ def markdown(summary: dict) -> str:
         (
             "issue 17's NLP with `jit=True` (compiled NLP functions)",
             f"{p['jit_optimize_median_ms']:.2f} ms",
-            "builds once per process and study structure (~2 s)",
+            "builds once per process and study structure (~1 s here; a build expected to exceed a minute, "
+            "e.g. the exact-model studies' ~200 s, is skipped with a note)",
         ),
         (
             "where the time goes in `optimize()`",
