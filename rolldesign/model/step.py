@@ -264,7 +264,7 @@ def best_on(grid, values, h):
 def refine_peak(output: StepOutput, best, proven) -> tuple[Expr, Expr]:
     """(peak time [s], overshoot [-]) from the best grid point (t, y, h): safeguarded Newton on dy/dt = 0
     within t +- h (T4); NaN where the tail bound is not ``proven``."""
-    best_t, _, h = (frozen_start(x) for x in best)
+    best_t, h = frozen_start(best[0]), frozen_start(best[2])
     lo, hi = best_t - h, best_t + h
     t = best_t
     for _ in range(NEWTON_STEPS):
