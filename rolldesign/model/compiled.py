@@ -14,17 +14,23 @@ from the same graph.
 
 from __future__ import annotations
 
+import hashlib
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
+from pathlib import Path
 
 import casadi as ca
 
+from .. import native
 from ..errors import InputError
 from ..interrupts import deferred_interrupt
 from ..mf_coefficients import MagicFormulaTyres
+from ..output import write_atomic
 from ..params import Vehicle
+from . import metric as metric_module
 from . import nonlinear
-from .metric import expression_of, steady_state
+from .metric import built_expression_of, expression_of, steady_state
 from .registry import METRICS, TYRE_METRICS, Metric
 from .symbols import MAGIC_FORMULA_KINDS, magic_formula_kind, symbols, tyre_inputs
 
@@ -49,8 +55,54 @@ def _tyre_inputs(kind: str) -> tuple[object, ca.SX]:
 
 @cache
 def expressions(kind: str = "linear") -> dict[str, ca.SX]:
-    """SX expression of every metric of a tyre model kind in the model symbols (built once)."""
+    """SX expression of every metric of a tyre model kind in the model symbols (once per process). For a
+    `STORED_KINDS` kind they are the compiled model's graph called on the model symbols, so that a
+    process that built the graph and one that loaded it (`stored_function`) compute alike."""
+    if kind in STORED_KINDS:
+        model = compiled_model(kind)
+        s = symbols()
+        _, tyre = _tyre_inputs(kind)
+        values = model.function.call([s.vehicle_vector, s.design_vector, s.speed, s.lateral_acceleration, tyre])[0]
+        return {name: values[i] for i, name in enumerate(model.names)}
     return {name: expression_of(metric, kind) for name, metric in registry(kind).items()}
+
+
+#: Tyre kinds whose compiled model is stored in the user cache folder between processes
+#: (`stored_function`): the linear one, whose graph takes ~1.4 s of Python operator calls to build and
+#: 0.1 s to load. (The tyre kinds' metrics share their steady-state graph with the residuals `evaluate`
+#: checks, which would be built anyway.)
+STORED_KINDS = frozenset({"linear"})
+for _kind in STORED_KINDS:
+    metric_module.EXPRESSION_SOURCES[_kind] = lambda kind=_kind: expressions(kind)
+
+
+@cache
+def source_key() -> str:
+    """A hash of what a stored graph depends on: rolldesign's own source (every .py file) and CasADi's
+    version (any change of either stores a new graph)."""
+    root = Path(__file__).resolve().parents[1]
+    digest = hashlib.sha256(ca.__version__.encode())
+    for path in sorted(root.rglob("*.py")):
+        digest.update(path.relative_to(root).as_posix().encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()[:20]
+
+
+def stored_function(kind: str, build: Callable[[], ca.Function]) -> ca.Function:
+    """The compiled model's Function of ``kind`` from ``<cache>/rolldesign/models`` (CasADi's
+    serialisation, keyed by `source_key`), else ``build()`` and store it (atomically; a folder that
+    cannot be written only means building again next time)."""
+    path = native.cache_folder() / "models" / f"rolldesign_metrics-{kind}-{source_key()}.casadi"
+    try:
+        return ca.Function.deserialize(path.read_text(encoding="ascii"))
+    except (OSError, RuntimeError, UnicodeDecodeError):  # not stored yet, or unreadable: build it
+        pass
+    function = build()
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        write_atomic(path, function.serialize())
+    except OSError:
+        pass
+    return function
 
 
 @cache
@@ -142,20 +194,25 @@ def compiled_model(kind: str = "linear") -> CompiledModel:
 
 
 def _compile(kind: str) -> CompiledModel:
+    names = tuple(registry(kind))
+    if kind in STORED_KINDS:
+        built = lambda: _function(kind, [built_expression_of(m, kind) for m in registry(kind).values()])  # noqa: E731
+        return CompiledModel(kind, names, stored_function(kind, built))
+    exprs = expressions(kind)
+    return CompiledModel(kind, names, _function(kind, list(exprs.values())))
+
+
+def _function(kind: str, values: list[ca.SX]) -> ca.Function:
+    """The Function of the metrics ``values`` (in registry order) of a kind, common subexpressions merged."""
     s = symbols()
     _, tyre = _tyre_inputs(kind)
-    exprs = expressions(kind)
-    return CompiledModel(
-        kind,
-        tuple(exprs),
-        ca.Function(
-            "rolldesign_metrics",
-            [s.vehicle_vector, s.design_vector, s.speed, s.lateral_acceleration, tyre],
-            [ca.vertcat(*exprs.values())],
-            ["vehicle", "design", "speed", "lateral_acceleration", "tyre"],
-            ["metrics"],
-            CSE,
-        ),
+    return ca.Function(
+        "rolldesign_metrics",
+        [s.vehicle_vector, s.design_vector, s.speed, s.lateral_acceleration, tyre],
+        [ca.vertcat(*values)],
+        ["vehicle", "design", "speed", "lateral_acceleration", "tyre"],
+        ["metrics"],
+        CSE,
     )
 
 

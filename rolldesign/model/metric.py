@@ -74,11 +74,24 @@ def steady_state(kind: str = "load_sensitive") -> nonlinear.SteadyState:
     return nonlinear.SteadyState(vehicle_symbols(kind), s.design, tyre, s.lateral_acceleration)
 
 
+#: Tyre kind -> a function giving every metric's expression of that kind, where a layer above keeps them
+#: (`compiled.expressions`: the kinds whose compiled model is stored between processes). A metric's
+#: expression (and its dependence on V or a_y) is then read from there, not built a second time.
+EXPRESSION_SOURCES: dict[str, Callable[[], dict[str, ca.SX]]] = {}
+
+
 @cache
 def expression_of(metric: Metric, kind: str | None = None) -> ca.SX:
-    """SX expression of one metric in the model symbols (built once per process), for tyre kind ``kind``
-    (default: load-sensitive for a tyre metric, else linear)."""
+    """SX expression of one metric in the model symbols (once per process), for tyre kind ``kind``
+    (default: load-sensitive for a tyre metric, else linear): from `EXPRESSION_SOURCES` where the kind
+    has one, else `built_expression_of`."""
     kind = kind or ("load_sensitive" if metric.tyre else "linear")
+    source = EXPRESSION_SOURCES.get(kind)
+    return source()[metric.name] if source is not None else built_expression_of(metric, kind)
+
+
+def built_expression_of(metric: Metric, kind: str) -> ca.SX:
+    """SX expression of one metric in the model symbols, built from its equation."""
     s = symbols()
     args = (vehicle_symbols(kind), s.design, s.speed, s.lateral_acceleration)
     return ca.SX(metric.expression(*args, steady_state(kind)) if metric.tyre else metric.expression(*args))
