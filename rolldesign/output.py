@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import json
 import os
 import sys
@@ -49,14 +50,33 @@ def silenced_output() -> Iterator[None]:
             os.close(fd)
 
 
-_NULL: dict[int, tuple[int, Any]] = {}  # process id -> (null device descriptor, its text stream)
+class _Discard(io.TextIOBase):
+    """A text stream that keeps nothing (Python-level writes while silenced); its descriptor is the null
+    device's, for a caller that asks for one."""
+
+    def __init__(self, descriptor: int):
+        super().__init__()
+        self._descriptor = descriptor
+
+    def fileno(self) -> int:
+        return self._descriptor
+
+    def writable(self) -> bool:
+        return True
+
+    def write(self, text: str) -> int:
+        return len(text)
 
 
-def _null_device() -> tuple[int, Any]:
-    """This process's open null device: a descriptor and a text stream (a forked child opens its own)."""
+_NULL: dict[int, tuple[int, _Discard]] = {}  # process id -> (null device descriptor, a discarding stream)
+
+
+def _null_device() -> tuple[int, _Discard]:
+    """This process's open null device descriptor and a discarding text stream (a forked child opens its own)."""
     pid = os.getpid()
     if pid not in _NULL:
-        _NULL[pid] = os.open(os.devnull, os.O_WRONLY), open(os.devnull, "w")  # noqa: SIM115 (kept open)
+        null = os.open(os.devnull, os.O_WRONLY)
+        _NULL[pid] = null, _Discard(null)
     return _NULL[pid]
 
 

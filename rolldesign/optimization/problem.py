@@ -151,13 +151,23 @@ class Problem:
         tyres = [P["tyre"][c * n_tyre : (c + 1) * n_tyre] for c in range(structure.cases)]
         self.car = ca.Function("car", [z, P.vector], [vehicles[0], design], ["z", "p"], ["vehicle", "design"])
 
+        calls: dict[tuple, ca.SX] = {}  # (case, speed, a_y) -> every metric there: one graph a point
+
         def metric(name: str, i: int | None, speed=None, lateral_acceleration=None, case: int | None = None):
-            """Metric ``name`` at read i's point and case (or at the given point, in ``case``)."""
+            """Metric ``name`` at read i's point and case (or at the given point, in ``case``): reads at one
+            point and case (`Structure.shared_points`) take their metrics from one call of the model."""
             case = read_cases[i] if case is None else case
             point = structure.shared_points[i] if structure.shared_points and i is not None else i
-            speed = P["speed"][point] if speed is None else speed
-            a_y = P["lateral_acceleration"][point] if lateral_acceleration is None else lateral_acceleration
-            return model.subset((name,))(vehicles[case], design, speed, a_y, tyres[case])
+            key = (
+                case,
+                point if speed is None else ("at", speed),
+                point if lateral_acceleration is None else ("at", lateral_acceleration),
+            )
+            if key not in calls:
+                speed = P["speed"][point] if speed is None else speed
+                a_y = P["lateral_acceleration"][point] if lateral_acceleration is None else lateral_acceleration
+                calls[key] = model.function(vehicles[case], design, speed, a_y, tyres[case])
+            return calls[key][model.index(name)]
 
         target_values = [metric(name, i) for i, name in enumerate(structure.targets)]
         constraint_values = [metric(name, nt + i) for i, name in enumerate(structure.constraints)]
@@ -222,8 +232,6 @@ class Problem:
             self.guard_labels.append(label)
             self.guard_lower.append(lower)
         self.f, self.g = f, ca.vertcat(*g)
-        if structure.shared_points:  # merge the copies of one graph that reads at a shared point made
-            self.f, self.g = ca.cse([self.f, self.g])
         self.n_constraints = nc
         self.target_jacobian = ca.Function(
             "target_jacobian", [z, P.vector], [ca.jacobian(ca.vertcat(*residuals), z) if residuals else ca.SX(0, n)]
