@@ -20,7 +20,7 @@ from ..suspension import is_hardware_variable
 from .case_reads import case_index, case_of, objective_cases
 from .influence import no_effect_variables
 from .problem import Problem, Structure
-from .reevaluation import DEFAULT_SPEED, baseline_read, read_metrics
+from .reevaluation import baseline_read, read_metrics, read_point
 from .study import OperatingPoint, Study
 from .variables import VEHICLE_VARIABLES, baseline_value
 
@@ -50,7 +50,7 @@ def structure_of(study: Study) -> Structure:
 def _shared_points(study: Study) -> tuple[int, ...]:
     """Per read, the index of the first read at the same (speed, lateral acceleration, load case); ()
     when no two reads share one."""
-    keys = [(point.speed or DEFAULT_SPEED, point.lateral_acceleration or 0.0, case) for _, point, case in reads(study)]
+    keys = [(*read_point(point), case) for _, point, case in reads(study)]
     first = tuple(keys.index(key) for key in keys)
     return first if first != tuple(range(len(keys))) else ()
 
@@ -119,8 +119,8 @@ def numbers_of(study: Study, problem: Problem) -> Numbers:
             "lower": lower,
             "upper": upper,
             "start": start.tolist(),
-            "speed": [point.speed or DEFAULT_SPEED for _, point, _ in items],
-            "lateral_acceleration": [point.lateral_acceleration or 0.0 for _, point, _ in items],
+            "speed": [read_point(point)[0] for _, point, _ in items],
+            "lateral_acceleration": [read_point(point)[1] for _, point, _ in items],
             "target_value": [t.value for t in study.targets],
             "target_weight": [t.weight for t in study.targets],
             "target_scale": t_scales,

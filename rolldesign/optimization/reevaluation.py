@@ -35,12 +35,17 @@ def evaluated(
     return evaluate(vehicle, design, speed, lateral_acceleration, metrics=metrics)
 
 
+def read_point(point: OperatingPoint) -> tuple[float, float]:
+    """(speed [m/s], lateral acceleration [m/s^2]) at which a requirement with ``point`` is read: its own,
+    else `DEFAULT_SPEED` and 0 (the NLP's parameters, its shared points and the re-check all read this)."""
+    return point.speed or DEFAULT_SPEED, point.lateral_acceleration or 0.0
+
+
 def metric_at(
     vehicle: Vehicle, design: Design, metric: str, point: OperatingPoint, metrics: tuple[str, ...] | None = None
 ) -> float:
     """``metric`` at ``point``, from one evaluation of ``metrics`` (which must hold it; default all)."""
-    speed, a_y = point.speed or DEFAULT_SPEED, point.lateral_acceleration or 0.0
-    return evaluated(vehicle, design, speed, a_y, metrics)[metric]
+    return evaluated(vehicle, design, *read_point(point), metrics)[metric]
 
 
 def baseline_read(
