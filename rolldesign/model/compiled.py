@@ -17,7 +17,7 @@ from __future__ import annotations
 import hashlib
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import cache
+from functools import cache, partial
 from pathlib import Path
 
 import casadi as ca
@@ -60,11 +60,20 @@ def expressions(kind: str = "linear") -> dict[str, ca.SX]:
     process that built the graph and one that loaded it (`stored_function`) compute alike."""
     if kind in STORED_KINDS:
         model = compiled_model(kind)
-        s = symbols()
-        _, tyre = _tyre_inputs(kind)
-        values = model.function.call([s.vehicle_vector, s.design_vector, s.speed, s.lateral_acceleration, tyre])[0]
+        values = model.function.call(model_inputs(kind))[0]
         return {name: values[i] for i, name in enumerate(model.names)}
     return {name: expression_of(metric, kind) for name, metric in registry(kind).items()}
+
+
+#: The names of the inputs of the model's Functions (`model_inputs`).
+MODEL_INPUT_NAMES = ["vehicle", "design", "speed", "lateral_acceleration", "tyre"]
+
+
+def model_inputs(kind: str) -> list[ca.SX]:
+    """The inputs of the model's Functions of a kind, as model symbols: vehicle, design, V, a_y, tyre."""
+    s = symbols()
+    _, tyre = _tyre_inputs(kind)
+    return [s.vehicle_vector, s.design_vector, s.speed, s.lateral_acceleration, tyre]
 
 
 #: Tyre kinds whose compiled model is stored in the user cache folder between processes
@@ -72,8 +81,7 @@ def expressions(kind: str = "linear") -> dict[str, ca.SX]:
 #: 0.1 s to load. (The tyre kinds' metrics share their steady-state graph with the residuals `evaluate`
 #: checks, which would be built anyway.)
 STORED_KINDS = frozenset({"linear"})
-for _kind in STORED_KINDS:
-    metric_module.EXPRESSION_SOURCES[_kind] = lambda kind=_kind: expressions(kind)
+metric_module.EXPRESSION_SOURCES.update({kind: partial(expressions, kind) for kind in STORED_KINDS})
 
 
 @cache
@@ -196,21 +204,22 @@ def compiled_model(kind: str = "linear") -> CompiledModel:
 def _compile(kind: str) -> CompiledModel:
     names = tuple(registry(kind))
     if kind in STORED_KINDS:
-        built = lambda: _function(kind, [built_expression_of(m, kind) for m in registry(kind).values()])  # noqa: E731
-        return CompiledModel(kind, names, stored_function(kind, built))
-    exprs = expressions(kind)
-    return CompiledModel(kind, names, _function(kind, list(exprs.values())))
+        return CompiledModel(kind, names, stored_function(kind, partial(_built_function, kind)))
+    return CompiledModel(kind, names, _function(kind, list(expressions(kind).values())))
+
+
+def _built_function(kind: str) -> ca.Function:
+    """`_function` of every metric of a kind built from its equation (what `stored_function` stores)."""
+    return _function(kind, [built_expression_of(metric, kind) for metric in registry(kind).values()])
 
 
 def _function(kind: str, values: list[ca.SX]) -> ca.Function:
     """The Function of the metrics ``values`` (in registry order) of a kind, common subexpressions merged."""
-    s = symbols()
-    _, tyre = _tyre_inputs(kind)
     return ca.Function(
         "rolldesign_metrics",
-        [s.vehicle_vector, s.design_vector, s.speed, s.lateral_acceleration, tyre],
+        model_inputs(kind),
         [ca.vertcat(*values)],
-        ["vehicle", "design", "speed", "lateral_acceleration", "tyre"],
+        MODEL_INPUT_NAMES,
         ["metrics"],
         CSE,
     )

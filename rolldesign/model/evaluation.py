@@ -20,12 +20,21 @@ from ..interrupts import deferred_interrupt
 from ..native import BulkFunction  # issue 17: the compiled bulk path
 from ..params import Design, Vehicle, batch_shape
 from ..vectorize import Workspace
-from .compiled import CSE, _steady_state, _tyre_inputs, expressions, registry, tyre_kind, tyre_values
+from .compiled import (
+    CSE,
+    MODEL_INPUT_NAMES,
+    _steady_state,
+    expressions,
+    model_inputs,
+    registry,
+    tyre_kind,
+    tyre_values,
+)
 from .fast_call import FastFunction
 from .flags import compute_flags, raise_for_steady_state
 from .guards import check_roll_stability, operating_point
 from .registry import CONDITIONAL, TRANSIENT_METRICS, TYRE_METRICS
-from .symbols import design_values, symbols, vehicle_values
+from .symbols import design_values, vehicle_values
 
 
 def wanted_metrics(kind: str, metrics: Sequence[str] | str | None) -> tuple[str, ...]:
@@ -70,17 +79,15 @@ def _evaluation(kind: str, names: tuple[str, ...]) -> ca.Function:
     With load-sensitive tyres the second output holds the scaled residuals of the steady state the
     metrics were read from: rows slip (2), limit (4), curvature (2) (empty for linear tyres).
     """
-    s = symbols()
-    _, tyre = _tyre_inputs(kind)
     exprs = expressions(kind)
     steady = _steady_state(kind)
     residuals = ca.SX(0, 1) if steady is None else steady.diagnostics()
     with deferred_interrupt():  # building runs in CasADi's C++, which may drop a Ctrl-C
         return ca.Function(
             "rolldesign_evaluation",
-            [s.vehicle_vector, s.design_vector, s.speed, s.lateral_acceleration, tyre],
+            model_inputs(kind),
             [ca.vertcat(*(exprs[n] for n in names)), residuals],
-            ["vehicle", "design", "speed", "lateral_acceleration", "tyre"],
+            MODEL_INPUT_NAMES,
             ["metrics", "residuals"],
             CSE,
         )
