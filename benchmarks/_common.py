@@ -7,11 +7,14 @@ import json
 import statistics
 import time
 from collections.abc import Callable
+from importlib.resources import files
 from pathlib import Path
 
 #: Issue 17's benchmark NLP: the former default study (8 variables, the equivalent 2-DOF model's damping);
 #: the default study asks the exact 3-DOF model since issue 13 and is timed beside it (`peer.py`).
 EQUIVALENT_STUDY = Path(__file__).resolve().parent / "equivalent_model_study.toml"
+#: The bundled default study (the exact 3-DOF step response since issue 13).
+DEFAULT_STUDY = files("rolldesign") / "examples" / "default_study.toml"
 
 
 def median_time(fn: Callable[[], object], repeats: int) -> tuple[float, object]:

@@ -13,15 +13,14 @@ import os
 import statistics
 import time
 from concurrent.futures import ProcessPoolExecutor
-from importlib.resources import files
 from pathlib import Path
 
-from _common import main
+from _common import DEFAULT_STUDY, main
 
 from rolldesign.optimization import load_study, optimize
 
 STUDIES = {
-    "default": files("rolldesign") / "examples" / "default_study.toml",
+    "default": DEFAULT_STUDY,
     "transient": Path(__file__).resolve().parents[1] / "studies" / "transient_roll_damping.toml",
 }
 

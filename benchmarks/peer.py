@@ -14,11 +14,10 @@ from __future__ import annotations
 import math
 import statistics
 import time
-from importlib.resources import files
 
 import casadi as ca
 import numpy as np
-from _common import EQUIVALENT_STUDY, main, median_time
+from _common import DEFAULT_STUDY, EQUIVALENT_STUDY, main, median_time
 from scipy.optimize import minimize
 
 import rolldesign as rd
@@ -28,7 +27,6 @@ from rolldesign.optimization.encoding import numbers_of, structure_of
 from rolldesign.optimization.problem import problem_for
 
 STUDY = EQUIVALENT_STUDY
-DEFAULT_STUDY = files("rolldesign") / "examples" / "default_study.toml"
 
 
 class HandWritten:

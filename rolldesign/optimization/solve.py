@@ -79,10 +79,10 @@ def optimize(
     jit
         Compile the NLP's functions to machine code (CasADi's jit, the system C compiler) before
         solving: ~1 s once per process and study structure (issue 17's NLP), then every solve faster;
-        pays where many solves share a structure (multi-start, `pareto`, `optimize_many`). Without a compiler, or with
-        ``ROLLDESIGN_COMPILE=0``, a one-line note says so and the solve runs uncompiled; so too where the
-        build would take more than a minute (`solver_builds.JIT_LIMIT`: the exact 3-DOF studies' NLP,
-        ~200 s) unless ``ROLLDESIGN_COMPILE=1``.
+        pays where many solves share a structure (multi-start, `pareto`, `optimize_many`). Without a
+        compiler, or with ``ROLLDESIGN_COMPILE=0``, a one-line note says so and the solve runs
+        uncompiled; so too where the build would take more than a minute (`solver_builds.JIT_LIMIT`:
+        the exact 3-DOF studies' NLP, ~200 s) unless ``ROLLDESIGN_COMPILE=1``.
     progress
         A progress bar of the starts (tqdm, `rolldesign.progress`): True always, False never, None
         (default) for several starts where stderr is a terminal or in a notebook.

@@ -27,8 +27,8 @@ def build_solver(name: str, plugin: str, nlp: dict, options: dict, quiet: bool =
 
 
 def jit_options() -> dict | None:
-    """CasADi's jit through the system C compiler (``$CC``, else ``cc``; ``-O1``: the NLP's functions
-    compile in ~2 s and run ~2x faster than CasADi's virtual machine), or None without one or with
+    """CasADi's jit through the system C compiler (``$CC``, else ``cc``; ``-O1``: the functions of issue 17's
+    NLP compile in ~1 s and run ~2x faster than CasADi's virtual machine), or None without one or with
     ``ROLLDESIGN_COMPILE=0`` (the bulk path's switch, `rolldesign.native`)."""
     found = native.compiler()
     if native.mode() == "0" or found is None:
