@@ -108,12 +108,18 @@ def grid_basis(factor, start, h, points: int) -> list[tuple]:
     return values
 
 
+def _coefficients(alpha, beta, factor):
+    """(beta/c, alpha - beta sigma/c): y = beta/c (1 - E_c) + (alpha - beta sigma/c) E_s of T1."""
+    b, c = factor
+    return beta / c, alpha - beta * (b / 2) / c
+
+
 def _term(alpha, beta, factor, basis):
     """(y, dy/dt, d2y/dt2) of the step response of (alpha s + beta)/(s^2 + b s + c) from `_modal` values (T1)."""
-    b, c = factor
-    sigma = b / 2
+    sigma = factor[0] / 2
     e_c, e_s, k2 = basis
-    y = beta / c * (1 - e_c) + (alpha - beta * sigma / c) * e_s
+    p, q = _coefficients(alpha, beta, factor)
+    y = p * (1 - e_c) + q * e_s
     dy = alpha * e_c + (beta - alpha * sigma) * e_s
     d2y = (beta - 2 * alpha * sigma) * e_c - (alpha * k2 + sigma * (beta - alpha * sigma)) * e_s
     return y, dy, d2y
@@ -143,9 +149,8 @@ class StepOutput:
     def grid_values(self, bases) -> list:
         """y / y_ss at the grid points of `grid_bases` (the value alone, the same operations as `normalised`
         with the coefficients formed once: a fraction of the symbolic work of ~400 `normalised` calls)."""
-        (sigma1, k1), (sigma2, k2) = ((b / 2, c) for b, c in (self.yaw, self.roll))
-        p1, q1 = self.beta1 / k1, self.alpha1 - self.beta1 * sigma1 / k1
-        p2, q2 = self.beta2 / k2, self.alpha2 - self.beta2 * sigma2 / k2
+        p1, q1 = _coefficients(self.alpha1, self.beta1, self.yaw)
+        p2, q2 = _coefficients(self.alpha2, self.beta2, self.roll)
         return [
             (p1 * (1 - yaw[0]) + q1 * yaw[1] + (p2 * (1 - roll[0]) + q2 * roll[1])) / self.steady for yaw, roll in bases
         ]
