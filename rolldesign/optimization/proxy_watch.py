@@ -20,7 +20,7 @@ from ..model.registry import metric_info
 from ..params import Design, Vehicle
 from ..report import display_value, json_safe
 from .encoding import reads
-from .reevaluation import DEFAULT_SPEED, evaluated
+from .reevaluation import DEFAULT_SPEED, OnFirstRead, evaluated
 from .study import Study
 
 #: The equivalent 2-DOF metrics and their exact 3-DOF counterparts.
@@ -94,19 +94,15 @@ def warning(before: dict[str, float], after: dict[str, float], proxies: list[str
     return "the equivalent 2-DOF proxy misleads: " + "; ".join(reasons) + " (target the exact 3-DOF metrics)"
 
 
-class LazyProxyWatch(Sequence):
+class LazyProxyWatch(OnFirstRead, Sequence):
     """The watches of `proxy_watch`, evaluated on first read (the exact 3-DOF model before and after costs
-    more than a solve: reports and JSON read it, a loop of solves need not pay for it; issue 17). Equal to
-    the tuple of its watches; pickled as that tuple."""
+    more than a solve); equal to the tuple of its watches."""
 
     def __init__(self, study: Study, vehicle: Vehicle, design: Design, speeds: dict[float, list[str]]):
         self._args = (study, vehicle, design, speeds)
-        self._watches: tuple[ProxyWatch, ...] | None = None
 
-    def _all(self) -> tuple[ProxyWatch, ...]:
-        if self._watches is None:
-            self._watches = _watches(*self._args)
-        return self._watches
+    def _compute(self) -> tuple[ProxyWatch, ...]:
+        return _watches(*self._args)
 
     def __getitem__(self, index):
         return self._all()[index]
@@ -120,13 +116,7 @@ class LazyProxyWatch(Sequence):
     def __eq__(self, other: object) -> bool:
         return tuple(self) == (tuple(other) if isinstance(other, Sequence) else other)
 
-    __hash__ = None  # (a mutable cache inside)
-
-    def __repr__(self) -> str:
-        return repr(self._all())
-
-    def __reduce__(self):
-        return tuple, (self._all(),)
+    __hash__ = None  # (a cache inside)
 
 
 def proxy_watch(study: Study, vehicle: Vehicle, design: Design) -> Sequence[ProxyWatch]:

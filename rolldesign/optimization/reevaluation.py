@@ -59,21 +59,38 @@ def baseline_read(
         return math.nan
 
 
-class LazyMetrics(Mapping):
-    """Every metric of a car at a point (SI), evaluated on first read, {} where the car has no steady
-    state there: a `Result` carries two, read by reports and JSON, not by the solve (issue 17)."""
+class OnFirstRead:
+    """A container a `Result` carries whose content is computed when first read (`_compute`, once): read
+    by reports and JSON, not by the solve (issue 17). Shown and pickled (to or from a worker process) as
+    the plain container."""
+
+    def _compute(self):
+        raise NotImplementedError
+
+    def _all(self):
+        if "_content" not in self.__dict__:
+            self._content = self._compute()
+        return self._content
+
+    def __repr__(self) -> str:
+        return repr(self._all())
+
+    def __reduce__(self):
+        content = self._all()
+        return type(content), (content,)
+
+
+class LazyMetrics(OnFirstRead, Mapping):
+    """Every metric of a car at a point (SI), {} where the car has no steady state there."""
 
     def __init__(self, vehicle: Vehicle, design: Design, point: OperatingPoint):
         self._args = (vehicle, design, point.speed, point.lateral_acceleration)
-        self._values: dict[str, float] | None = None
 
-    def _all(self) -> dict[str, float]:
-        if self._values is None:
-            try:
-                self._values = dict(evaluated(*self._args))
-            except RolldesignError:
-                self._values = {}
-        return self._values
+    def _compute(self) -> dict[str, float]:
+        try:
+            return dict(evaluated(*self._args))
+        except RolldesignError:
+            return {}
 
     def __getitem__(self, name: str) -> float:
         return self._all()[name]
@@ -83,9 +100,3 @@ class LazyMetrics(Mapping):
 
     def __len__(self) -> int:
         return len(self._all())
-
-    def __repr__(self) -> str:
-        return repr(self._all())
-
-    def __reduce__(self):  # pickled (to or from a worker process) as the plain dict
-        return dict, (self._all(),)
