@@ -27,6 +27,8 @@ from .errors import (
 _LAZY = {
     **dict.fromkeys(("HandlingDiagram", "handling_diagram"), ".analysis.diagram"),
     "load": ".files",
+    "read_test": ".test_files",
+    **dict.fromkeys(("Calibration", "calibrate"), ".calibration"),
     "save": ".carfile",
     **dict.fromkeys(("Check", "check"), ".optimization.requirements"),
     "PointMass": ".payload",
@@ -47,6 +49,7 @@ if TYPE_CHECKING:
     from .analysis.local_sensitivity import Sensitivity, sensitivity
     from .analysis.parameter_sweep import Sweep, sweep
     from .analysis.transient import frequency_response, modes, step_response, transient_metrics
+    from .calibration import Calibration, calibrate
     from .carfile import save
     from .files import load
     from .model import FLAGS, METRICS, TYRE_METRICS, StateSpace, evaluate, state_space
@@ -65,6 +68,7 @@ if TYPE_CHECKING:
     from .optimization.requirements import Check, check
     from .params import Design, Tyre, TyreModel, Vehicle
     from .payload import PointMass
+    from .test_files import read_test
 
 
 def __getattr__(name: str):
@@ -84,6 +88,7 @@ __version__ = "0.1.0"
 __all__ = [
     "FLAGS",
     "METRICS",
+    "Calibration",
     "TYRE_METRICS",
     "Check",
     "Constraint",
@@ -111,6 +116,7 @@ __all__ = [
     "TyreModel",
     "Variable",
     "Vehicle",
+    "calibrate",
     "check",
     "evaluate",
     "frequency_response",
@@ -122,6 +128,7 @@ __all__ = [
     "optimize_many",
     "save",
     "pareto",
+    "read_test",
     "sensitivity",
     "state_space",
     "step_response",

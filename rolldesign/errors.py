@@ -59,6 +59,11 @@ class StudyWarning(RolldesignWarning):
     its bounds)."""
 
 
+class CalibrationWarning(RolldesignWarning):
+    """A calibration that is valid but worth a look: a K&C value that disagrees with the car beyond its
+    sigma, a fit that did not converge or ended on a bound (`rolldesign.calibrate`)."""
+
+
 def suggest(name: object, valid: Iterable[str]) -> str:
     """' (did you mean 'x'?)' for the valid name nearest to ``name``, or a list of the valid names.
 

@@ -42,6 +42,8 @@ LAYERS = (
             "loadcase",
             "carfile",
             "toml_files",
+            "test_files",
+            "test_file_writer",
         ),
     ),
     ("equations", ("model.*",)),
@@ -57,7 +59,10 @@ LAYERS = (
     ),
     ("compiled evaluation", ("model.compiled", "model.flags", "model.evaluation", "model")),
     ("display", ("report",)),
-    ("analyses and optimiser", ("analysis", "analysis.*", "optimization", "optimization.*")),
+    (
+        "analyses and optimiser",
+        ("analysis", "analysis.*", "optimization", "optimization.*", "calibration", "calibration.*"),
+    ),
     ("figures", ("plots", "plots.*")),
     ("command line", ("cli", "cli_arguments", "__main__", "testing")),
 )
@@ -195,6 +200,7 @@ def test_no_import_cycle_anywhere():
 FIGURE_METHODS = {
     ("analysis.diagram", "plots.handling"),  # HandlingDiagram.figure
     ("analysis.local_sensitivity", "plots.elasticities"),  # Sensitivity.figure
+    ("calibration.result", "plots.calibration"),  # Calibration.figures
 }
 
 

@@ -1,0 +1,139 @@
+"""Weighted nonlinear least squares with noise from the residuals, the Gauss-Newton covariance and
+identifiability from the singular values of the scaled Jacobian (docs/calibration.md C6-C10).
+
+The problem is given as a callable ``theta -> (prediction, J)`` (numpy; J the exact Jacobian from
+CasADi), the measured values and a channel index per value. theta is scaled (1 = the start).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+#: A direction whose 1-sigma exceeds this (relative to the start values) is not identified (C10).
+UNIDENTIFIED_SIGMA = 1.0
+#: Or whose singular value is below this fraction of the largest (numerically null).
+NULL_FRACTION = 1e-8
+#: A parameter with a component above this along a non-identified direction gets no sigma.
+COMPONENT_TOLERANCE = 1e-3
+#: Noise re-estimation rounds (C8).
+ROUNDS = 3
+MAX_ITERATIONS = 60
+TOLERANCE = 1e-10
+
+Model = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
+
+
+@dataclass(frozen=True)
+class Fit:
+    """The solution of (C6) with its statistics (all in scaled parameters theta)."""
+
+    theta: np.ndarray
+    covariance: np.ndarray
+    identified: np.ndarray  # bool per parameter: it has a sigma
+    singular_values: np.ndarray  # of the weighted, scaled Jacobian at the solution
+    directions: np.ndarray  # right singular vectors, columns, in the order of singular_values
+    null_directions: np.ndarray  # columns: the directions that are not identified (C10)
+    noise: np.ndarray  # sigma-hat per channel (C8)
+    prediction: np.ndarray
+    converged: bool
+    iterations: int
+    at_bound: np.ndarray  # bool per parameter
+
+
+def weighted(model: Model, theta, measured, sigma_of_value, prior) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Weighted residuals r, their Jacobian and the prediction at ``theta`` (C6; prior rows appended)."""
+    prediction, J = model(theta)
+    r = (prediction - measured) / sigma_of_value
+    Jw = J / sigma_of_value[:, None]
+    if prior is not None:
+        mean, sigma = prior
+        rows = np.isfinite(sigma)
+        r = np.concatenate([r, (theta[rows] - mean[rows]) / sigma[rows]])
+        Jw = np.vstack([Jw, np.eye(len(theta))[rows] / sigma[rows, None]])
+    return r, Jw, prediction
+
+
+def _identified_subspace(Jw: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    p = Jw.shape[1]
+    if Jw.shape[0] < p:  # fewer values than parameters: the missing singular values are 0
+        Jw = np.vstack([Jw, np.zeros((p - Jw.shape[0], p))])
+    R = np.linalg.qr(Jw, mode="r")  # p x p, the same singular values and right vectors as Jw
+    _, s, Vt = np.linalg.svd(R)
+    keep = (s >= UNIDENTIFIED_SIGMA**-1) & (s >= NULL_FRACTION * max(s[0], 1e-300))
+    return s, Vt.T, keep
+
+
+def levenberg_marquardt(model: Model, theta0, measured, sigma_of_value, lower, upper, prior=None):
+    """Minimise |r|^2 over the identified directions within the bounds (C7). Returns (theta, converged, its)."""
+    theta = np.clip(np.array(theta0, dtype=float), lower, upper)
+    r, Jw, _ = weighted(model, theta, measured, sigma_of_value, prior)
+    cost, mu = r @ r, 1e-3
+    for iteration in range(1, MAX_ITERATIONS + 1):
+        _, V, keep = _identified_subspace(Jw)
+        basis = V[:, keep]  # steps only along what the data determine
+        if basis.shape[1] == 0:
+            return theta, True, iteration
+        Jr = Jw @ basis
+        H, g = Jr.T @ Jr, Jr.T @ r
+        while True:
+            z = np.linalg.solve(H + mu * np.diag(np.diag(H)) + 1e-300 * np.eye(len(g)), -g)
+            trial = np.clip(theta + basis @ z, lower, upper)
+            r_new, J_new, _ = weighted(model, trial, measured, sigma_of_value, prior)
+            new_cost = r_new @ r_new
+            if np.isfinite(new_cost) and new_cost <= cost:
+                break
+            mu *= 10
+            if mu > 1e12:
+                return theta, False, iteration
+        step = np.abs(trial - theta).max()
+        decrease = (cost - new_cost) / max(cost, 1e-300)
+        theta, r, Jw, cost, mu = trial, r_new, J_new, new_cost, max(mu / 10, 1e-12)
+        if step < TOLERANCE or decrease < TOLERANCE:
+            return theta, True, iteration
+    return theta, False, MAX_ITERATIONS
+
+
+def fit(model: Model, theta0, measured, channel_of_value, lower, upper, prior=None) -> Fit:
+    """Solve (C6) with the channel noise estimated from the residuals (C8); covariance (C9), identifiability (C10).
+
+    Parameters
+    ----------
+    model
+        theta -> (prediction, dprediction/dtheta), numpy.
+    theta0, lower, upper
+        Scaled start and bounds.
+    measured
+        The measured values, stacked as the prediction.
+    channel_of_value
+        Channel index (0..c-1) of every measured value.
+    prior
+        (mean, sigma) arrays in scaled units, sigma = inf where no prior is stated; or None.
+    """
+    measured = np.asarray(measured, dtype=float)
+    channel = np.asarray(channel_of_value)
+    channels = int(channel.max()) + 1
+    counts = np.bincount(channel, minlength=channels)
+    spans = np.array(
+        [np.ptp(measured[channel == c]) or np.abs(measured[channel == c]).max() or 1.0 for c in range(channels)]
+    )
+    noise = 0.01 * spans
+    theta, converged, iterations = np.array(theta0, dtype=float), False, 0
+    for _ in range(ROUNDS):
+        theta, converged, its = levenberg_marquardt(model, theta, measured, noise[channel], lower, upper, prior)
+        iterations += its
+        prediction, _ = model(theta)
+        residual = prediction - measured
+        rss = np.bincount(channel, weights=residual**2, minlength=channels)
+        dof = np.maximum(counts - len(theta) * counts / counts.sum(), 1.0)
+        noise = np.maximum(np.sqrt(rss / dof), 1e-12 * spans)
+    r, Jw, prediction = weighted(model, theta, measured, noise[channel], prior)
+    s, V, keep = _identified_subspace(Jw)
+    inverse = np.where(keep, 1 / np.where(keep, s, 1.0) ** 2, 0.0)
+    covariance = (V * inverse) @ V.T
+    null = V[:, ~keep]
+    identified = np.linalg.norm(null, axis=1) <= COMPONENT_TOLERANCE if null.size else np.ones(len(theta), bool)
+    at_bound = np.isclose(theta, lower, rtol=1e-9, atol=1e-12) | np.isclose(theta, upper, rtol=1e-9, atol=1e-12)
+    return Fit(theta, covariance, identified, s, V, null, noise, prediction, converged, iterations, at_bound)
