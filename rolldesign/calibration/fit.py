@@ -185,17 +185,10 @@ def _result(vehicle, start_design, design, names, scale, start, pieces, fit, kc,
             warnings.warn(
                 f"calibration: {names[k]} ended on its bound ({value:.4g} SI)", CalibrationWarning, stacklevel=3
             )
-    before_vectors = vehicle_values(vehicle), design_values(start_design)  # the car as given (no K&C)
-    vectors = vehicle_values(vehicle), design_values(design)
+    before = (start, scale, vehicle_values(vehicle), design_values(start_design))  # as given (no K&C)
+    after = (theta, scale, vehicle_values(vehicle), design_values(design))
     noise = iter(() if fit is None else fit.noise)
-    results = []
-    for p in pieces:
-        before = p(start, scale, *before_vectors)[0]
-        after = p(theta, scale, *vectors)[0]
-        sigmas = {c: float(next(noise)) for c in p.channels} if fit is not None else {}
-        results.append(
-            TestResult(p.test, p.channels, p.x, p.split(p.measured), p.split(before), p.split(after), sigmas)
-        )
+    results = [TestResult(p, {c: float(next(noise)) for c in p.channels} if fit else {}, before, after) for p in pieces]
     return Calibration(
         vehicle=calibrated_vehicle,
         design=calibrated_design,

@@ -18,8 +18,9 @@ UNIDENTIFIED_SIGMA = 1.0
 NULL_FRACTION = 1e-8
 #: A parameter with a component above this along a non-identified direction gets no sigma.
 COMPONENT_TOLERANCE = 1e-3
-#: Noise re-estimation rounds (C8).
-ROUNDS = 3
+#: Noise re-estimation rounds (C8), at most; fewer once sigma-hat changes by less than NOISE_SETTLED.
+ROUNDS = 4
+NOISE_SETTLED = 0.01
 MAX_ITERATIONS = 60
 TOLERANCE = 1e-10
 
@@ -43,9 +44,8 @@ class Fit:
     at_bound: np.ndarray  # bool per parameter
 
 
-def weighted(model: Model, theta, measured, sigma_of_value, prior) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Weighted residuals r, their Jacobian and the prediction at ``theta`` (C6; prior rows appended)."""
-    prediction, J = model(theta)
+def weighted(prediction, J, theta, measured, sigma_of_value, prior) -> tuple[np.ndarray, np.ndarray]:
+    """Weighted residuals r and their Jacobian (C6; the prior rows appended)."""
     r = (prediction - measured) / sigma_of_value
     Jw = J / sigma_of_value[:, None]
     if prior is not None:
@@ -53,7 +53,7 @@ def weighted(model: Model, theta, measured, sigma_of_value, prior) -> tuple[np.n
         rows = np.isfinite(sigma)
         r = np.concatenate([r, (theta[rows] - mean[rows]) / sigma[rows]])
         Jw = np.vstack([Jw, np.eye(len(theta))[rows] / sigma[rows, None]])
-    return r, Jw, prediction
+    return r, Jw
 
 
 def _identified_subspace(Jw: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -67,33 +67,39 @@ def _identified_subspace(Jw: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.nda
 
 
 def levenberg_marquardt(model: Model, theta0, measured, sigma_of_value, lower, upper, prior=None):
-    """Minimise |r|^2 over the identified directions within the bounds (C7). Returns (theta, converged, its)."""
+    """Minimise |r|^2 over the identified directions within the bounds (C7).
+
+    Returns (theta, converged, iterations, prediction, J) at the solution.
+    """
     theta = np.clip(np.array(theta0, dtype=float), lower, upper)
-    r, Jw, _ = weighted(model, theta, measured, sigma_of_value, prior)
+    prediction, J = model(theta)
+    r, Jw = weighted(prediction, J, theta, measured, sigma_of_value, prior)
     cost, mu = r @ r, 1e-3
     for iteration in range(1, MAX_ITERATIONS + 1):
         _, V, keep = _identified_subspace(Jw)
         basis = V[:, keep]  # steps only along what the data determine
         if basis.shape[1] == 0:
-            return theta, True, iteration
+            return theta, True, iteration, prediction, J
         Jr = Jw @ basis
         H, g = Jr.T @ Jr, Jr.T @ r
         while True:
             z = np.linalg.solve(H + mu * np.diag(np.diag(H)) + 1e-300 * np.eye(len(g)), -g)
             trial = np.clip(theta + basis @ z, lower, upper)
-            r_new, J_new, _ = weighted(model, trial, measured, sigma_of_value, prior)
+            trial_prediction, trial_J = model(trial)
+            r_new, J_new = weighted(trial_prediction, trial_J, trial, measured, sigma_of_value, prior)
             new_cost = r_new @ r_new
             if np.isfinite(new_cost) and new_cost <= cost:
                 break
             mu *= 10
             if mu > 1e12:
-                return theta, False, iteration
+                return theta, False, iteration, prediction, J
         step = np.abs(trial - theta).max()
         decrease = (cost - new_cost) / max(cost, 1e-300)
         theta, r, Jw, cost, mu = trial, r_new, J_new, new_cost, max(mu / 10, 1e-12)
+        prediction, J = trial_prediction, trial_J
         if step < TOLERANCE or decrease < TOLERANCE:
-            return theta, True, iteration
-    return theta, False, MAX_ITERATIONS
+            return theta, True, iteration, prediction, J
+    return theta, False, MAX_ITERATIONS, prediction, J
 
 
 def fit(model: Model, theta0, measured, channel_of_value, lower, upper, prior=None) -> Fit:
@@ -122,14 +128,16 @@ def fit(model: Model, theta0, measured, channel_of_value, lower, upper, prior=No
     noise = 0.01 * spans
     theta, converged, iterations = np.array(theta0, dtype=float), False, 0
     for _ in range(ROUNDS):
-        theta, converged, its = levenberg_marquardt(model, theta, measured, noise[channel], lower, upper, prior)
+        theta, converged, its, prediction, J = levenberg_marquardt(
+            model, theta, measured, noise[channel], lower, upper, prior
+        )
         iterations += its
-        prediction, _ = model(theta)
-        residual = prediction - measured
-        rss = np.bincount(channel, weights=residual**2, minlength=channels)
+        rss = np.bincount(channel, weights=(prediction - measured) ** 2, minlength=channels)
         dof = np.maximum(counts - len(theta) * counts / counts.sum(), 1.0)
-        noise = np.maximum(np.sqrt(rss / dof), 1e-12 * spans)
-    r, Jw, prediction = weighted(model, theta, measured, noise[channel], prior)
+        previous, noise = noise, np.maximum(np.sqrt(rss / dof), 1e-12 * spans)
+        if np.all(np.abs(noise / previous - 1) < NOISE_SETTLED):
+            break
+    _, Jw = weighted(prediction, J, theta, measured, noise[channel], prior)
     s, V, keep = _identified_subspace(Jw)
     inverse = np.where(keep, 1 / np.where(keep, s, 1.0) ** 2, 0.0)
     covariance = (V * inverse) @ V.T

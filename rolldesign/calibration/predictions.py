@@ -31,7 +31,7 @@ SCALED_NORM = 1 / 8
 EXTRA_SQUARINGS = 3
 
 
-def car_vectors(theta, names: tuple[str, ...], scale, vehicle, design) -> tuple[ca.MX, ca.MX]:
+def car_vectors(theta, names: tuple[str, ...], scale, vehicle, design) -> tuple[ca.SX, ca.SX]:
     """The full vehicle and design vectors with the fields ``names`` replaced by ``theta * scale``."""
     fitted = {name: theta[k] * scale[k] for k, name in enumerate(names)}
     v = [fitted.get(n, vehicle[i]) for i, n in enumerate(Vehicle.field_names())]
@@ -42,15 +42,15 @@ def car_vectors(theta, names: tuple[str, ...], scale, vehicle, design) -> tuple[
 def _symbols(names: tuple[str, ...]):
     p = len(names)
     return (
-        ca.MX.sym("theta", p),
-        ca.MX.sym("scale", p),
-        ca.MX.sym("vehicle", len(Vehicle.field_names())),
-        ca.MX.sym("design", len(Design.field_names())),
+        ca.SX.sym("theta", p),
+        ca.SX.sym("scale", p),
+        ca.SX.sym("vehicle", len(Vehicle.field_names())),
+        ca.SX.sym("design", len(Design.field_names())),
     )
 
 
 def _with_jacobian(name: str, inputs: list, theta, prediction) -> ca.Function:
-    return ca.Function(name, inputs, [prediction, ca.jacobian(prediction, theta)])
+    return ca.Function(name, inputs, [prediction, ca.jacobian(prediction, theta)], {"cse": True})
 
 
 @cache
@@ -61,8 +61,8 @@ def steady_state_function(kind: str, rows: int, names: tuple[str, ...]) -> ca.Fu
     state at each row's speed and lateral acceleration (C1), on the car's own tyre model ``kind``.
     """
     theta, scale, vehicle, design = _symbols(names)
-    tyre = ca.MX.sym("tyre", compiled_model(kind).function.size1_in(4))
-    speed, a_y = ca.MX.sym("speed", 1, rows), ca.MX.sym("lateral_acceleration", 1, rows)
+    tyre = ca.SX.sym("tyre", compiled_model(kind).function.size1_in(4))
+    speed, a_y = ca.SX.sym("speed", 1, rows), ca.SX.sym("lateral_acceleration", 1, rows)
     v, d = car_vectors(theta, names, scale, vehicle, design)
     model = compiled_model(kind).subset(STEADY_CHANNELS).map(rows)
     out = model(v, d, speed, a_y, tyre)  # 3 x rows
@@ -70,13 +70,13 @@ def steady_state_function(kind: str, rows: int, names: tuple[str, ...]) -> ca.Fu
     return _with_jacobian("steady_state", [theta, scale, vehicle, design, tyre, speed, a_y], theta, prediction)
 
 
-def expm_taylor(X: ca.MX, squarings: int) -> ca.MX:
+def expm_taylor(X: ca.SX, squarings: int) -> ca.SX:
     """exp(X) by a degree-`TAYLOR_DEGREE` Taylor polynomial of X / 2^s, squared s times (C2)."""
     n = X.shape[0]
     Y = X / 2.0**squarings
-    E = ca.MX.eye(n)
+    E = ca.SX.eye(n)
     for k in range(TAYLOR_DEGREE, 0, -1):  # Horner: I + Y (I + Y/2 (I + Y/3 (...)))
-        E = ca.MX.eye(n) + ca.mtimes(Y, E) / k
+        E = ca.SX.eye(n) + ca.mtimes(Y, E) / k
     for _ in range(squarings):
         E = ca.mtimes(E, E)
     return E
@@ -85,7 +85,7 @@ def expm_taylor(X: ca.MX, squarings: int) -> ca.MX:
 def first_order_hold(A, B, h, squarings: int):
     """Phi, Gamma_1, Gamma_2 of the exact discretisation of x' = A x + B u with u linear between samples (C2)."""
     n = A.shape[0]
-    M = ca.MX(n + 2, n + 2)
+    M = ca.SX(n + 2, n + 2)
     M[:n, :n] = A
     M[:n, n] = B
     M[n, n + 1] = 1 / h
@@ -118,7 +118,7 @@ def step_steer_function(samples: int, names: tuple[str, ...], squarings: int) ->
     (`STEP_CHANNELS`) at every sample of the linear 3-DOF model driven by the measured steer (C2-C4).
     """
     theta, scale, vehicle, design = _symbols(names)
-    speed, h, steer = ca.MX.sym("speed"), ca.MX.sym("h"), ca.MX.sym("steer", samples)
+    speed, h, steer = ca.SX.sym("speed"), ca.SX.sym("h"), ca.SX.sym("steer", samples)
     v, d = car_vectors(theta, names, scale, vehicle, design)
     A, B, C, D = state_space_function()(v, d, speed)
     Phi, gamma1, gamma2 = first_order_hold(A, B, h, squarings)
@@ -138,15 +138,15 @@ def frequency_response_function(points: int, names: tuple[str, ...]) -> ca.Funct
     roll angle per road-wheel steer at each angular frequency (C5), phases in (-pi, pi].
     """
     theta, scale, vehicle, design = _symbols(names)
-    speed, omega = ca.MX.sym("speed"), ca.MX.sym("omega", points)
+    speed, omega = ca.SX.sym("speed"), ca.SX.sym("omega", points)
     v, d = car_vectors(theta, names, scale, vehicle, design)
     A, B, C, D = state_space_function()(v, d, speed)
     n = 4
-    channels: list[list[ca.MX]] = [[], [], [], []]
+    channels: list[list[ca.SX]] = [[], [], [], []]
     for k in range(points):
-        w = omega[k] * ca.MX.eye(n)
+        w = omega[k] * ca.SX.eye(n)
         system = ca.vertcat(ca.horzcat(-A, -w), ca.horzcat(w, -A))
-        x = ca.solve(system, ca.vertcat(B, ca.MX(n, 1)))
+        x = ca.solve(system, ca.vertcat(B, ca.SX(n, 1)))
         for out, row in ((0, 0), (2, 2)):  # yaw rate, roll angle
             re = ca.mtimes(C[row, :], x[:n]) + D[row]
             im = ca.mtimes(C[row, :], x[n:])

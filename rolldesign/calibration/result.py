@@ -15,21 +15,48 @@ from ..test_files import DISPLAY_UNITS, SI_UNITS, Measurement
 from ..units import convert
 from .least_squares import Fit
 from .metrics import correlation_metrics
+from .pieces import Piece
 
 
 @dataclass(frozen=True)
 class TestResult:
-    """One test's channels measured, modelled before and after calibration (SI), and its noise sigma-hat."""
+    """One test's channels measured and modelled before and after calibration (SI), its noise sigma-hat.
+
+    ``before`` is the car as given (before K&C values too), ``after`` the calibrated car; both are
+    evaluated on first read.
+    """
 
     __test__ = False  # not a pytest test class
 
-    test: Measurement
-    channels: tuple[str, ...]
-    x: np.ndarray
-    measured: dict[str, np.ndarray]
-    before: dict[str, np.ndarray]
-    after: dict[str, np.ndarray]
+    piece: Piece
     noise: dict[str, float]
+    start: tuple  # (theta, scale, vehicle vector, design vector) of the car as given
+    end: tuple  # the same of the calibrated car
+
+    @property
+    def test(self) -> Measurement:
+        return self.piece.test
+
+    @property
+    def channels(self) -> tuple[str, ...]:
+        return self.piece.channels
+
+    @property
+    def x(self) -> np.ndarray:
+        """The abscissa of each sample: a_y (steady state), time (step) or angular frequency."""
+        return self.piece.x
+
+    @cached_property
+    def measured(self) -> dict[str, np.ndarray]:
+        return self.piece.split(self.piece.measured)
+
+    @cached_property
+    def before(self) -> dict[str, np.ndarray]:
+        return self.piece.split(self.piece(*self.start)[0])
+
+    @cached_property
+    def after(self) -> dict[str, np.ndarray]:
+        return self.piece.split(self.piece(*self.end)[0])
 
     @cached_property
     def metrics(self) -> dict[str, dict[str, float]]:
