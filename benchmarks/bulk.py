@@ -2,7 +2,7 @@
 
 Run: python benchmarks/bulk.py [--designs N] [--transient_designs N] [--repeats R]
 Measured, same process, same designs: `rolldesign.evaluate` with numpy-array design fields, compiled
-(`rolldesign.native`: the library built first into a fresh temporary cache folder, which times the
+(`rolldesign.compute.native`: the library built first into a fresh temporary cache folder, which times the
 first-use compile) and replayed with numpy (`ROLLDESIGN_COMPILE=0`); the bulk Function alone (no flags),
 into new and into reused (`Workspace`) arrays; the memory floor (writing the outputs, new and reused);
 medium arrays (10^5) in one thread and two. Peers: a hand-written vectorised numpy implementation of the
@@ -23,7 +23,7 @@ import numpy as np
 from _common import main, median_time
 
 import rolldesign as rd
-from rolldesign import native, vectorize
+from rolldesign.compute import native, vectorize
 from rolldesign.model import evaluation as metrics
 from rolldesign.model.compiled import compiled_model
 from rolldesign.model.registry import STEADY_STATE_METRICS
@@ -165,7 +165,9 @@ def run(designs: int = 1_000_000, repeats: int = 5, transient_designs: int = 100
             lambda: rd.evaluate(vehicle, many, SPEED, 3.0, metrics=names, out=workspace), repeats
         )
     for name in result:
-        np.testing.assert_array_equal(result[name], replayed[name], err_msg=name)  # bit-identical (rolldesign.native)
+        np.testing.assert_array_equal(
+            result[name], replayed[name], err_msg=name
+        )  # bit-identical (rolldesign.compute.native)
 
     # the bulk Function alone (the evaluate() figures include its flags and blanking)
     rows = [vehicle_values(vehicle), [fields[n] for n in rd.Design.field_names()], [SPEED], [LATERAL_ACCELERATION], []]

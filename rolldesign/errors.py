@@ -51,7 +51,7 @@ class InputWarning(RolldesignWarning):
 
 
 class PlausibilityWarning(RolldesignWarning):
-    """A value outside the usual range of a road car, most often a unit slip (`rolldesign.plausibility`)."""
+    """A value outside the usual range of a road car, most often a unit slip (`rolldesign.car.plausibility`)."""
 
 
 class StudyWarning(RolldesignWarning):

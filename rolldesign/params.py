@@ -16,8 +16,8 @@ from typing import Any
 
 import numpy as np
 
+from .car.mf_coefficients import MagicFormulaTyres
 from .errors import InputError, suggest
-from .mf_coefficients import MagicFormulaTyres
 from .units import shown, to_si
 
 #: An admissible-range check: a predicate (elementwise on numpy arrays too) and what it expects.
@@ -312,8 +312,8 @@ class Vehicle(_Validated):
         "m", "mm", "rear unsprung mass's CG height above ground h_ur", NON_NEGATIVE, default=0.0
     )
     #: The nonlinear tyres (``[tyre]`` table, docs/tyres.md): load-sensitive (`TyreModel`) or Magic
-    #: Formula ``.tir`` files (`rolldesign.tir.MagicFormulaTyres`, whose K, K_c at the static loads
-    #: should be the fields above: `rolldesign.tyre_input.linear_car`); None = the linear tyre of K, K_c
+    #: Formula ``.tir`` files (`rolldesign.car.tir.MagicFormulaTyres`, whose K, K_c at the static loads
+    #: should be the fields above: `rolldesign.car.tyre_input.linear_car`); None = the linear tyre of K, K_c
     #: above. Not part of the numeric vehicle vector (`field_names`).
     tyre: TyreModel | MagicFormulaTyres | None = None
 

@@ -8,6 +8,7 @@ The graph is read with `ast`: every import counts, also inside functions; import
 from __future__ import annotations
 
 import ast
+import re
 import subprocess
 import sys
 from functools import cache
@@ -21,46 +22,38 @@ PACKAGE = ROOT / "rolldesign"
 #: Largest module, in lines (a module is the size of one idea).
 MAX_LINES = 400
 
+DOC = ROOT / "docs" / "architecture.md"
+
+
+def _layer_table() -> tuple[tuple[str, tuple[str, ...]], ...]:
+    """The layer table of docs/architecture.md (its one source): the rows of the table under "## The
+    layers", lowest first; the second column lists the modules as backticked names relative to the
+    package, ``x.*`` for everything below package ``x``."""
+    text = DOC.read_text(encoding="utf-8")
+    section = text.split("\n## The layers", 1)[1].split("\n## ", 1)[0]
+    rows = [line for line in section.splitlines() if line.startswith("|")][2:]  # past the header and rule
+    layers = []
+    for row in rows:
+        cells = [cell.strip() for cell in row.strip("|").split("|")]
+        layers.append((cells[0], tuple(re.findall(r"`([^`]+)`", cells[1]))))
+    return tuple(layers)
+
+
 #: The layers, lowest first. A module may import from its own layer and the ones below, never above.
-#: Inside model/: the equation modules (every module not named below) < the metric registry < the
-#: compiled evaluation. A module not matched here (a new one) is held to the cycle rule and the
-#: explicit rules below only; give it its layer here.
-LAYERS = (
-    ("base", ("errors", "units", "interrupts", "output", "progress", "vectorize", "simd_source", "native")),
-    # a .tir file and the tyre equations the car inputs read their linear stiffnesses from (docs/tyres.md)
-    ("tyre data", ("mf_coefficients", "tir", "model.geometry", "model.tyre", "model.magic_formula")),
-    (
-        "inputs",
-        (
-            "params",
-            "plausibility",
-            "files",
-            "tyre_input",
-            "suspension",
-            "suspension.*",
-            "payload",
-            "loadcase",
-            "carfile",
-            "toml_files",
-        ),
-    ),
-    ("equations", ("model.*",)),
-    (
-        "registry",
-        (
-            "model.metric",
-            "model.steady_state_metrics",
-            "model.transient_metrics",
-            "model.tyre_metrics",
-            "model.registry",
-        ),
-    ),
-    ("compiled evaluation", ("model.compiled", "model.flags", "model.evaluation", "model")),
-    ("display", ("report",)),
-    ("analyses and optimiser", ("analysis", "analysis.*", "optimization", "optimization.*")),
-    ("figures", ("plots", "plots.*")),
-    ("command line", ("cli", "cli_arguments", "__main__", "testing")),
-)
+#: Exact names before patterns, so e.g. ``car.tir`` (tyre data) sits below the rest of ``car.*`` (inputs).
+#: A module not matched here (a new one) is held to the cycle rule and the explicit rules below only;
+#: give it its layer in docs/architecture.md.
+LAYERS = _layer_table()
+
+
+def test_the_layer_table_is_read_from_the_architecture_page():
+    names = [name for name, _ in LAYERS]
+    assert names[0] == "base" and names[-1] == "command line" and len(names) == len(set(names)) >= 8
+    assert all(modules for _, modules in LAYERS)
+    named = {m for _, ms in LAYERS for m in ms}
+    unplaced = [m for m in modules() if m and layer_of(m) is None]
+    assert unplaced == []  # every module of the package has its row
+    assert {"params", "car.*", "compute.*", "cli.*", "model.*"} <= named
 
 
 def _module_name(path: Path) -> str:
@@ -228,7 +221,11 @@ def test_explicit_layer_rules():
     equations = [m for m in edges if m.startswith("model.") and LAYERS[layer_of(m)][0] == "equations"]
     assert {"model.handling", "model.three_dof", "model.nonlinear", "model.guards"} <= set(equations)
     # the static loads and the tyre equations sit below the car inputs, which read stiffnesses off .tir files
-    assert {LAYERS[layer_of(m)][0] for m in ("model.geometry", "model.magic_formula", "tir")} == {"tyre data"}
+    assert {LAYERS[layer_of(m)][0] for m in ("model.geometry", "model.magic_formula", "car.tir")} == {"tyre data"}
+    # compiled computation knows no model: the model and everything above it call it
+    assert [(m, t) for m in edges if m.startswith("compute") for t in edges[m] if not t.startswith("compute")] == [
+        (m, t) for m in edges if m.startswith("compute") for t in edges[m] if LAYERS[layer_of(t)][0] == "base"
+    ]
 
 
 def test_the_analyses_and_the_optimiser_load_without_the_figures():

@@ -17,8 +17,7 @@ import pytest
 from conftest import ROOT, SEDAN
 
 import rolldesign as rd
-from rolldesign import cli
-from rolldesign.cli import main
+from rolldesign.cli import commands, main
 from rolldesign.optimization import Constraint, Objective, Study, Target, Variable, load_study, optimize
 
 CAR = SEDAN.read_text()
@@ -342,7 +341,7 @@ def _crash(args):
 
 
 def test_a_bug_is_one_line_internal_error_exit_1(monkeypatch, capsys):
-    monkeypatch.setattr(cli, "_cmd_evaluate", _crash)
+    monkeypatch.setattr(commands, "_cmd_evaluate", _crash)
     code, out, err = _run(["evaluate", CAR_PATH, "--speed", "20"], capsys)
     assert code == 1 and out == ""
     assert err == (
@@ -357,7 +356,7 @@ def test_keyboard_interrupt_is_one_line_exit_130(monkeypatch, capsys):
     def interrupted(args):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(cli, "_cmd_optimize", interrupted)
+    monkeypatch.setattr(commands, "_cmd_optimize", interrupted)
     code, out, err = _run(["optimize"], capsys)
     assert (code, out, err) == (130, "", "rolldesign optimize: interrupted\n")
 

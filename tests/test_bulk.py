@@ -206,7 +206,7 @@ def test_steady_state_metrics_constant_lists_every_closed_form_metric():
 
 
 def test_threaded_bulk_evaluation_is_bit_identical_to_one_thread(sedan, monkeypatch):
-    from rolldesign import vectorize
+    from rolldesign.compute import vectorize
 
     vehicle, design = sedan
     rng = np.random.default_rng(3)

@@ -11,9 +11,9 @@ import pytest
 from conftest import SEDAN, STUDIES
 
 import rolldesign as rd
+from rolldesign.car.payload import PointMass, laden
 from rolldesign.cli import main
 from rolldesign.optimization import load_study, optimize
-from rolldesign.payload import PointMass, laden
 from rolldesign.units import convert
 
 SHEET = STUDIES / "sedan_requirements.toml"

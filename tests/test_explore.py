@@ -12,9 +12,9 @@ from conftest import DEFAULT_STUDY
 import rolldesign as rd
 from rolldesign.analysis.local_sensitivity import sensitivity
 from rolldesign.analysis.parameter_sweep import sweep
+from rolldesign.compute.vectorize import NumpyFunction
 from rolldesign.optimization import Constraint, Objective, load_study
 from rolldesign.optimization.pareto_front import pareto
-from rolldesign.vectorize import NumpyFunction
 
 DEFAULT = DEFAULT_STUDY
 

@@ -1,4 +1,4 @@
-"""`rolldesign.model.fast_call`: a Function through its call buffer gives the ordinary call's values, bit
+"""`rolldesign.compute.fast_call`: a Function through its call buffer gives the ordinary call's values, bit
 for bit, dense, by name with the Function's defaults, and per thread."""
 
 from __future__ import annotations
@@ -11,8 +11,8 @@ import pytest
 from conftest import SEDAN
 
 import rolldesign as rd
+from rolldesign.compute.fast_call import FastFunction
 from rolldesign.model import evaluation
-from rolldesign.model.fast_call import FastFunction
 from rolldesign.model.symbols import design_values, vehicle_values
 
 

@@ -10,7 +10,7 @@ import pytest
 from conftest import DEFAULT_STUDY, STUDIES
 
 import rolldesign as rd
-from rolldesign import native
+from rolldesign.compute import native
 from rolldesign.optimization import Target, load_study, optimize, reevaluation
 from rolldesign.optimization import problem as problem_module
 from rolldesign.optimization.encoding import numbers_of, structure_of

@@ -13,12 +13,12 @@ import pytest
 from conftest import EXAMPLES, STUDIES
 
 import rolldesign as rd
+from rolldesign.car.files import load_with_suspension
+from rolldesign.car.suspension import centre_denominator
 from rolldesign.cli import main
-from rolldesign.files import load_with_suspension
 from rolldesign.optimization import Variable, load_study, optimize
 from rolldesign.optimization.encoding import numbers_of, structure_of
 from rolldesign.optimization.problem import problem_for
-from rolldesign.suspension import centre_denominator
 from rolldesign.units import convert
 
 STUDY = STUDIES / "sedan_hardware_bars_and_instant_centres.toml"

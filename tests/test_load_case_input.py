@@ -1,4 +1,4 @@
-"""Load-case input layer (rolldesign.loadcase): a case's car from overrides, payload and [case.tyre];
+"""Load-case input layer (rolldesign.car.loadcase): a case's car from overrides, payload and [case.tyre];
 load-sensitive tyres moved to the case's own static loads (theory 11.7-11.10)."""
 
 from __future__ import annotations
@@ -7,7 +7,7 @@ import pytest
 from conftest import SEDAN, SEDAN_TYRES
 
 import rolldesign as rd
-from rolldesign.loadcase import at_case_loads, load_case, static_tyre_loads, tyre_at_load
+from rolldesign.car.loadcase import at_case_loads, load_case, static_tyre_loads, tyre_at_load
 
 BOOT = {"mass": "350 kg", "x": "2.9 m", "z": "0.6 m"}
 
@@ -102,8 +102,8 @@ def test_bad_cases_are_one_line_errors(table, message):
 def test_magic_formula_cases_read_their_stiffnesses_at_their_own_loads(tmp_path):
     from conftest import EXAMPLES
 
+    from rolldesign.car.tyre_input import linear_car, read_tyre_files
     from rolldesign.model.magic_formula import stiffnesses
-    from rolldesign.tyre_input import linear_car, read_tyre_files
 
     linear, design = rd.load(SEDAN)
     tyres = read_tyre_files({"file": (EXAMPLES / "passenger_205_55R16.tir").as_posix()})

@@ -13,8 +13,8 @@ import pytest
 from conftest import SEDAN, SEDAN_TYRES, STUDIES
 
 import rolldesign as rd
+from rolldesign.car.payload import PointMass, laden
 from rolldesign.optimization import load_study, optimize
-from rolldesign.payload import PointMass, laden
 from rolldesign.units import convert
 
 STUDY = STUDIES / "laden_and_driver.toml"

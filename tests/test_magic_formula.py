@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 import rolldesign as rd
+from rolldesign.car.tir import MagicFormulaCoefficients, read_tir
 from rolldesign.model import cornering, geometry, load_sensitive, magic_formula, nonlinear, tyre
-from rolldesign.tir import MagicFormulaCoefficients, read_tir
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "rolldesign" / "examples" / "passenger_205_55R16.tir"

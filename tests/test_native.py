@@ -1,4 +1,4 @@
-"""The compiled bulk path (rolldesign.native): equal to the numpy replay, cached, and a fallback that
+"""The compiled bulk path (rolldesign.compute.native): equal to the numpy replay, cached, and a fallback that
 never fails. Only the steady-state graph is compiled here (~1 s), into a pytest folder."""
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import rolldesign as rd
-from rolldesign import native, simd_source, vectorize
+from rolldesign.compute import native, simd_source, vectorize
 from rolldesign.model import evaluation as metrics
 from rolldesign.model.registry import STEADY_STATE_METRICS
 from rolldesign.model.symbols import design_values, vehicle_values

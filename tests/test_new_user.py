@@ -10,8 +10,8 @@ from conftest import DEFAULT_STUDY, SEDAN, SEDAN_TYRES, STUDIES
 
 import rolldesign as rd
 from rolldesign import Constraint, Study, Target, Variable
+from rolldesign.car.plausibility import RANGES, plausibility_message
 from rolldesign.cli import main
-from rolldesign.plausibility import RANGES, plausibility_message
 from rolldesign.units import to_si
 
 # --- unit spellings --------------------------------------------------------------------------------------
@@ -185,7 +185,7 @@ def test_progress_bars_are_tqdm_and_quiet_when_stderr_is_not_a_terminal(sedan, c
 
 @pytest.mark.parametrize("kind", ["target", "constraint"])
 def test_a_read_beyond_the_limit_is_said_so_not_invalid_number(kind):
-    from rolldesign.files import read_toml
+    from rolldesign.car.files import read_toml
     from rolldesign.optimization.study_file import study_from_dict
 
     data = read_toml(STUDIES / "roll_balance_tyres.toml")

@@ -8,7 +8,7 @@ import pytest
 from conftest import SEDAN
 
 import rolldesign as rd
-from rolldesign.payload import PointMass, laden, payload_from_toml, roll_axis_height
+from rolldesign.car.payload import PointMass, laden, payload_from_toml, roll_axis_height
 
 BOOT = [{"mass": "350 kg", "x": "2.9 m", "z": "0.6 m"}]
 

@@ -1,5 +1,5 @@
 """The linear model's compiled graph is stored in the user cache folder and loaded by later processes
-(`rolldesign.model.compiled.stored_function`): the same numbers, cold or warm, and a damaged file is
+(`rolldesign.compute.store.stored_function`): the same numbers, cold or warm, and a damaged file is
 rebuilt, never read as a wrong graph."""
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ import sys
 from conftest import SEDAN
 
 import rolldesign as rd
-from rolldesign.model.compiled import source_key
+from rolldesign.compute.store import source_key
 
 PROGRAM = f"""
 import rolldesign as rd

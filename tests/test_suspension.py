@@ -16,8 +16,8 @@ from hypothesis import strategies as st
 from scipy.optimize import root
 
 import rolldesign as rd
-from rolldesign import suspension as sus
-from rolldesign.files import load_with_suspension
+from rolldesign.car import suspension as sus
+from rolldesign.car.files import load_with_suspension
 
 SEDAN_HARDWARE = EXAMPLES / "sedan_hardware.toml"
 

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
+from rolldesign.car.tir import LATERAL_52, LATERAL_61, MagicFormulaCoefficients, parameter_names, read_tir
 from rolldesign.errors import InputError
-from rolldesign.tir import LATERAL_52, LATERAL_61, MagicFormulaCoefficients, parameter_names, read_tir
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "rolldesign" / "examples" / "passenger_205_55R16.tir"
 

@@ -11,14 +11,14 @@ import numpy as np
 import pytest
 
 import rolldesign as rd
+from rolldesign.car.tir import MagicFormulaTyres, read_tir
+from rolldesign.car.tyre_input import linear_car
 from rolldesign.cli import main
 from rolldesign.errors import InputWarning
 from rolldesign.model import geometry, magic_formula, nonlinear
 from rolldesign.model.compiled import compiled_model, tyre_kind
 from rolldesign.model.tyre import CarTyres
 from rolldesign.optimization import load_study, optimize
-from rolldesign.tir import MagicFormulaTyres, read_tir
-from rolldesign.tyre_input import linear_car
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "rolldesign" / "examples"

@@ -85,7 +85,7 @@ def test_bad_tyre_tables_are_one_line_errors(tmp_path, tyre_text, message):
 
 
 def test_tyre_table_must_be_a_table():
-    from rolldesign.files import build_tyres
+    from rolldesign.car.files import build_tyres
 
     with pytest.raises(rd.InputError, match=r"\[tyre\] must be a table"):
         build_tyres(3)

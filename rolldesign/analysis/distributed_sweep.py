@@ -7,8 +7,8 @@ chunks and evaluates each on a `concurrent.futures`-style executor: a `ProcessPo
 so nothing of size N crosses the wire, and each chunk comes back *reduced* (by default to a
 `SweepSummary`: per metric the least and largest value and where they are), since 10^8 designs times
 30 metrics are 24 GB: the reduction, not the results, is what a sweep of that size can return.
-Each worker evaluates its chunks with `rolldesign.evaluate` (compiled where built, `rolldesign.native`)
-into one reused `rolldesign.vectorize.Workspace`.
+Each worker evaluates its chunks with `rolldesign.evaluate` (compiled where built, `rolldesign.compute.native`)
+into one reused `rolldesign.compute.vectorize.Workspace`.
 """
 
 from __future__ import annotations
@@ -22,13 +22,13 @@ from typing import Any
 
 import numpy as np
 
+from ..compute.vectorize import Workspace
 from ..errors import InputError
 from ..model.compiled import tyre_kind
 from ..model.evaluation import evaluate, wanted_metrics
 from ..model.flags import FLAGS
 from ..model.guards import operating_point
 from ..params import Design, Vehicle
-from ..vectorize import Workspace
 from .parameter_sweep import grid_axes
 
 #: Designs per chunk (about 30 ms of compiled work, a few seconds of numpy replay): short enough to

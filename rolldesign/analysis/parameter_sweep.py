@@ -1,7 +1,7 @@
 """Vectorised sweeps of designs over grids, and carpet plots.
 
 A sweep is one bulk `evaluate` on an open mesh of the swept fields: the model's compiled SX graph
-replayed with numpy (`rolldesign.vectorize`), about 10^7 designs/s for the steady-state metrics
+replayed with numpy (`rolldesign.compute.vectorize`), about 10^7 designs/s for the steady-state metrics
 (`benchmarks/run.py`).
 """
 

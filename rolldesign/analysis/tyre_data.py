@@ -1,6 +1,6 @@
 """A Magic Formula tyre on its own: stiffnesses, friction and the F_y(slip) curves at a few loads.
 
-`tyre_curves` evaluates the tyre of a ``.tir`` file (`rolldesign.tir.read_tir`) through the model's
+`tyre_curves` evaluates the tyre of a ``.tir`` file (`rolldesign.car.tir.read_tir`) through the model's
 `rolldesign.model.magic_formula.MagicFormulaTyre`, in the theory sheet's signs (docs/tyres.md (MF.0)):
 cornering stiffness K = dF_y/dbeta and camber stiffness K_c = -dF_y/dgamma at zero slip and camber,
 the peak friction mu_y = D_y / F_z, the slip of the largest force, and the lateral force over slip.
@@ -16,9 +16,9 @@ from functools import cache
 import casadi as ca
 import numpy as np
 
+from ..car.tir import MagicFormulaCoefficients, read_tir
 from ..errors import InputError
 from ..model import magic_formula
-from ..tir import MagicFormulaCoefficients, read_tir
 from ..units import to_si
 
 #: Default loads, as multiples of the file's nominal load FNOMIN.
@@ -113,7 +113,7 @@ def tyre_curves(
     Parameters
     ----------
     coefficients
-        The file's coefficients (`rolldesign.tir.read_tir`).
+        The file's coefficients (`rolldesign.car.tir.read_tir`).
     loads
         Tyre loads F_z [N] (> 0); default `LOAD_FACTORS` x FNOMIN.
     slips

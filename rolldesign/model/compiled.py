@@ -14,19 +14,15 @@ from the same graph.
 
 from __future__ import annotations
 
-import hashlib
-from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache, partial
-from pathlib import Path
 
 import casadi as ca
 
-from .. import native
+from ..car.mf_coefficients import MagicFormulaTyres
+from ..compute.store import stored_function
 from ..errors import InputError
 from ..interrupts import deferred_interrupt
-from ..mf_coefficients import MagicFormulaTyres
-from ..output import write_atomic
 from ..params import Vehicle
 from . import metric as metric_module
 from . import nonlinear
@@ -82,35 +78,6 @@ def model_inputs(kind: str) -> list[ca.SX]:
 #: checks, which would be built anyway.)
 STORED_KINDS = frozenset({"linear"})
 metric_module.EXPRESSION_SOURCES.update({kind: partial(expressions, kind) for kind in STORED_KINDS})
-
-
-@cache
-def source_key() -> str:
-    """A hash of what a stored graph depends on: rolldesign's own source (every .py file) and CasADi's
-    version (any change of either stores a new graph)."""
-    root = Path(__file__).resolve().parents[1]
-    digest = hashlib.sha256(ca.__version__.encode())
-    for path in sorted(root.rglob("*.py")):
-        digest.update(path.relative_to(root).as_posix().encode() + b"\0" + path.read_bytes())
-    return digest.hexdigest()[:20]
-
-
-def stored_function(kind: str, build: Callable[[], ca.Function]) -> ca.Function:
-    """The compiled model's Function of ``kind`` from ``<cache>/rolldesign/models`` (CasADi's
-    serialisation, keyed by `source_key`), else ``build()`` and store it (atomically; a folder that
-    cannot be written only means building again next time)."""
-    path = native.cache_folder() / "models" / f"rolldesign_metrics-{kind}-{source_key()}.casadi"
-    try:
-        return ca.Function.deserialize(path.read_text(encoding="ascii"))
-    except (OSError, RuntimeError, UnicodeDecodeError):  # not stored yet, or unreadable: build it
-        pass
-    function = build()
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        write_atomic(path, function.serialize())
-    except OSError:
-        pass
-    return function
 
 
 @cache

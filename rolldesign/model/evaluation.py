@@ -1,7 +1,7 @@
 """`evaluate`: the metrics of one car or of millions, SI, with the flags of `flags`.
 
 One car calls the compiled CasADi Function of the car's tyre kind (`compiled`); arrays replay the
-same SX graph with numpy (`rolldesign.vectorize`). Only the metrics asked for (and those the flags
+same SX graph with numpy (`rolldesign.compute.vectorize`). Only the metrics asked for (and those the flags
 read) are computed.
 """
 
@@ -15,11 +15,12 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from ..compute.fast_call import FastFunction
+from ..compute.native import BulkFunction  # issue 17: the compiled bulk path
+from ..compute.vectorize import Workspace
 from ..errors import InputError, suggest
 from ..interrupts import deferred_interrupt
-from ..native import BulkFunction  # issue 17: the compiled bulk path
 from ..params import Design, Vehicle, batch_shape
-from ..vectorize import Workspace
 from .compiled import (
     CSE,
     MODEL_INPUT_NAMES,
@@ -30,7 +31,6 @@ from .compiled import (
     tyre_kind,
     tyre_values,
 )
-from .fast_call import FastFunction
 from .flags import compute_flags, raise_for_steady_state
 from .guards import check_roll_stability, operating_point
 from .registry import CONDITIONAL, TRANSIENT_METRICS, TYRE_METRICS
@@ -101,7 +101,7 @@ def _one_car(kind: str, names: tuple[str, ...]) -> FastFunction:
 
 @cache
 def _bulk(kind: str, names: tuple[str, ...]) -> BulkFunction:
-    """Bulk evaluation of `_evaluation`: compiled C or the numpy replay (`rolldesign.native`, issue 17)."""
+    """Bulk evaluation of `_evaluation`: compiled C or the numpy replay (`rolldesign.compute.native`, issue 17)."""
     return BulkFunction(_evaluation(kind, names))
 
 
@@ -109,7 +109,7 @@ def _raw(
     kind: str, rows: tuple, speed, a_y, names: tuple[str, ...], batch: bool, progress=None, out=None
 ) -> tuple[dict[str, Any], np.ndarray]:
     """Metric values and steady-state residuals: floats for one car (the casadi Function), arrays for
-    many (compiled or replayed, `rolldesign.native`; ``out``: a `Workspace`). ``rows`` are the
+    many (compiled or replayed, `rolldesign.compute.native`; ``out``: a `Workspace`). ``rows`` are the
     vehicle, design and tyre values (`vehicle_values`, `design_values`, `tyre_values`)."""
     v, d, tyre = rows
     if batch:
@@ -139,7 +139,7 @@ def evaluate(
         ``lateral_acceleration`` broadcast against each other like numpy arrays and every value
         returned is an array of the broadcast shape (bulk evaluation: the same SX graph compiled to C
         in a SIMD loop, or replayed with numpy where no compiler is there or the job is too small for a
-        build to pay back: `rolldesign.native`).
+        build to pay back: `rolldesign.compute.native`).
     speed
         Forward speed V [m/s] (> 0), a unit string ("100 km/h") or an array [m/s].
     lateral_acceleration
@@ -151,7 +151,7 @@ def evaluate(
     progress
         Bulk evaluation only: called with (designs done, total) as the work proceeds.
     out
-        Bulk evaluation only: a `rolldesign.vectorize.Workspace` whose arrays receive the metrics, reused
+        Bulk evaluation only: a `rolldesign.compute.vectorize.Workspace` whose arrays receive the metrics, reused
         from call to call (a sweep that streams allocates no new output memory); the arrays returned
         are then overwritten by the next call with the same workspace.
 

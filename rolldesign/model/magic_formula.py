@@ -2,7 +2,7 @@
 
 `lateral_force_52` (MF 5.2 / PAC2002) and `lateral_force_61` (MF 6.1 / 6.2) are the file's equations
 (MF.1)-(MF.19) in its TYDEX/ISO signs, written once with casadi functions: they take SX expressions
-or floats and are differentiable. ``p`` maps the parameter names of `rolldesign.tir.parameter_names`
+or floats and are differentiable. ``p`` maps the parameter names of `rolldesign.car.tir.parameter_names`
 (FNOMIN, SIDE, DPI, the scaling factors, the lateral coefficients) to SX symbols or numbers.
 
 `MagicFormulaTyre` puts them behind the `tyre.AxleTyre` interface in the theory sheet's signs (MF.0),
@@ -20,7 +20,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from ..tir import MagicFormulaCoefficients, parameter_names
+from ..car.tir import MagicFormulaCoefficients, parameter_names
 from .geometry import Expr
 from .tyre import AxleTyre, TyreKind, contact_load
 
@@ -117,7 +117,7 @@ def lateral_force_52(p, slip_angle, load, camber) -> Expr:
     Parameters
     ----------
     p
-        Parameter name -> value (`rolldesign.tir.parameter_names("5.2")`).
+        Parameter name -> value (`rolldesign.car.tir.parameter_names("5.2")`).
     slip_angle
         ISO slip angle alpha [rad] (positive: the tyre slides to the left; F_y0 < 0).
     load
@@ -131,7 +131,7 @@ def lateral_force_52(p, slip_angle, load, camber) -> Expr:
 def lateral_force_61(p, slip_angle, load, camber) -> Expr:
     """MF 6.1 / 6.2 pure-slip lateral force F_y0 [N] (MF.1)-(MF.5), (MF.12)-(MF.19), TYDEX/ISO signs.
 
-    Arguments as `lateral_force_52` (``p`` with the names of `rolldesign.tir.parameter_names("6.1")`).
+    Arguments as `lateral_force_52` (``p`` with the names of `rolldesign.car.tir.parameter_names("6.1")`).
     """
     return _force("6.1", p, slip_angle, load, camber)
 

@@ -91,7 +91,7 @@ def tyre_inputs(kind: str) -> tuple[object, ca.SX]:
     """The tyres of a kind in symbols and their stacked vector (the compiled model's ``tyre`` input).
 
     ``"linear"``: (None, an empty 0x1 vector); ``"load_sensitive"``: `tyre_symbols`; a Magic Formula
-    kind: a `tyre.CarTyres` of the two axles' `rolldesign.mf_coefficients.parameter_names` (front, then rear).
+    kind: a `tyre.CarTyres` of the two axles' `rolldesign.car.mf_coefficients.parameter_names` (front, then rear).
     """
     if kind == "linear":
         return None, ca.SX(0, 1)

@@ -13,10 +13,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..car.suspension import is_hardware_variable
 from ..model.compiled import tyre_kind, tyre_values
 from ..model.symbols import design_values, vehicle_values
 from ..params import Design, Vehicle
-from ..suspension import is_hardware_variable
 from .case_reads import case_index, case_of, objective_cases
 from .influence import no_effect_variables
 from .problem import Problem, Structure

@@ -2,7 +2,7 @@
 ``suspension.<axle>.<quantity>`` (``suspension.front.anti_roll_bar_wheel_rate``,
 ``suspension.rear.lower_inner_z``, ...) moves one hardware quantity of the study's car, and the roll
 parameters that hardware determines follow it inside the NLP (`Problem`), through the same SX
-equations (`rolldesign.suspension`) that turn the car file's hardware into its design.
+equations (`rolldesign.car.suspension`) that turn the car file's hardware into its design.
 """
 
 from __future__ import annotations
@@ -10,10 +10,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
+from ..car.suspension import Suspension, is_hardware_variable, quantity_info, split_variable_name
+from ..car.suspension.specs import all_quantities
 from ..errors import InputError, suggest
 from ..params import Design, Vehicle
-from ..suspension import Suspension, is_hardware_variable, quantity_info, split_variable_name
-from ..suspension.specs import all_quantities
 
 if TYPE_CHECKING:
     from .variables import Variable

@@ -15,13 +15,13 @@ from typing import ClassVar
 
 import casadi as ca
 
+from ..car.suspension import AXLES, Suspension, is_hardware_variable, split_variable_name
+from ..compute.fast_call import FastFunction
 from ..interrupts import deferred_interrupt
 from ..model.compiled import compiled_model
-from ..model.fast_call import FastFunction
 from ..model.modes import CROSSING_BAND
 from ..model.registry import MODE_METRICS, RESPONSE_METRICS
 from ..params import Design, Vehicle
-from ..suspension import AXLES, Suspension, is_hardware_variable, split_variable_name
 from .parameter_blocks import ParameterBlocks as _Parameters
 from .solver_builds import build_jit_solver, build_solver
 from .variables import DERIVED_VARIABLES, VEHICLE_VARIABLES
@@ -269,7 +269,7 @@ class Problem:
 
     def fast(self, name: str) -> FastFunction:
         """The Function attribute ``name`` (``car``, ``objective``, ``target_jacobian``, a solver) called
-        through its buffer (`rolldesign.model.fast_call`: numpy arrays, no casadi.DM conversion; a solver's
+        through its buffer (`rolldesign.compute.fast_call`: numpy arrays, no casadi.DM conversion; a solver's
         statistics are the buffer's, ``fast(name).stats()``)."""
         calls = self.__dict__.setdefault("_fast_calls", {})
         if name not in calls:

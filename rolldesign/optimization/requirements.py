@@ -14,8 +14,8 @@ import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from ..car.files import read_toml
 from ..errors import InputError, RolldesignError, one_line
-from ..files import read_toml
 from ..model.registry import metric_info
 from ..params import Design, Vehicle
 from ..report import display_value, format_number, format_table, json_safe
@@ -162,7 +162,7 @@ def _design_from_file(study: Study, path: str | Path) -> tuple[Vehicle, Design]:
     """The design of a car file (e.g. an ``optimize --out`` car.toml), or the baseline changed by the
     keys of a file with only ``[design]``; from a ``[vehicle]`` only the fields the study varies (roll
     damping) are taken."""
-    from ..files import car_of, overridden
+    from ..car.files import car_of, overridden
 
     data = read_toml(path)
     vehicle = study.vehicle

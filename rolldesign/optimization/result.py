@@ -17,7 +17,7 @@ from .study import OperatingPoint
 from .variables import baseline_value, variable_units
 
 if TYPE_CHECKING:
-    from ..suspension import Suspension
+    from ..car.suspension import Suspension
 
 #: IPOPT return statuses of a converged solve (any other status leaves the last iterate).
 CONVERGED_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import casadi as ca
 
-from .. import native
+from ..compute import native
 from ..interrupts import deferred_interrupt
 from ..output import silenced_output
 
@@ -29,7 +29,7 @@ def build_solver(name: str, plugin: str, nlp: dict, options: dict, quiet: bool =
 def jit_options() -> dict | None:
     """CasADi's jit through the system C compiler (``$CC``, else ``cc``; ``-O1``: the functions of issue 17's
     NLP compile in ~1 s and run ~2x faster than CasADi's virtual machine), or None without one or with
-    ``ROLLDESIGN_COMPILE=0`` (the bulk path's switch, `rolldesign.native`)."""
+    ``ROLLDESIGN_COMPILE=0`` (the bulk path's switch, `rolldesign.compute.native`)."""
     found = native.compiler()
     if native.mode() == "0" or found is None:
         return None
@@ -39,7 +39,7 @@ def jit_options() -> dict | None:
 
 
 def _jit_folder() -> str:
-    """The jit's folder for its objects: ``jit`` in the user cache folder (`rolldesign.native.cache_folder`;
+    """The jit's folder for its objects: ``jit`` in the user cache folder (`rolldesign.compute.native.cache_folder`;
     CasADi gives its files unique names and removes them when the solver is unloaded)."""
     folder = native.cache_folder() / "jit"
     folder.mkdir(parents=True, exist_ok=True)

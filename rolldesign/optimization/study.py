@@ -13,13 +13,13 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
 
+from ..car.loadcase import LoadCase
+from ..car.plausibility import warn_if_implausible
+from ..car.suspension import Suspension
 from ..errors import InputError, StudyWarning, suggest
-from ..loadcase import LoadCase
 from ..model.compiled import registry, tyre_kind
 from ..model.registry import METRICS, TYRE_METRICS, metric_info
 from ..params import Design, Vehicle
-from ..plausibility import warn_if_implausible
-from ..suspension import Suspension
 from ..units import convert, shown, to_si
 from . import hardware_variables
 from .variables import VEHICLE_VARIABLES, Variable, baseline_value, variable_units
@@ -245,7 +245,7 @@ STUDY_CAR = "study car"
 class Study:
     """A complete design problem. ``design`` is the baseline and the starting point.
 
-    ``cases`` are the load cases (`rolldesign.loadcase.LoadCase`: the study's car changed by overrides,
+    ``cases`` are the load cases (`rolldesign.car.loadcase.LoadCase`: the study's car changed by overrides,
     a payload or another tyre); none: the study's car is the one case. One set of variables serves
     every case; a requirement applies to the cases it names (``cases``), by default to every case.
     """

@@ -7,9 +7,9 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from ..car.files import car_and_suspension_of, check_keys, read_toml
+from ..car.loadcase import load_case
 from ..errors import InputError
-from ..files import car_and_suspension_of, check_keys, read_toml
-from ..loadcase import load_case
 from . import hardware_variables
 from .study import Constraint, Objective, Study, Target
 from .variables import Variable

@@ -7,9 +7,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ..car.suspension import Suspension, is_hardware_variable
 from ..errors import InputError, suggest
 from ..params import Design, Vehicle, car_field_info
-from ..suspension import Suspension, is_hardware_variable
 from ..units import shown, to_si
 from . import hardware_variables
 

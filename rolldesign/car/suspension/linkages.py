@@ -1,7 +1,7 @@
 """Front-view linkages (theory section 12.2): a swing arm, a double wishbone, a MacPherson strut.
 
 Each gives the roll-centre height and the camber rate from its scalar quantities (floats or CasADi
-SX), through the equations of `rolldesign.suspension.equations`.
+SX), through the equations of `rolldesign.car.suspension.equations`.
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import ClassVar
 
-from ..errors import InputError
+from ...errors import InputError
 from .equations import (
     Expr,
     Point,

@@ -6,8 +6,8 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
-from ..errors import InputError, suggest
-from ..params import checked
+from ...errors import InputError, suggest
+from ...params import checked
 from .equations import anti_roll_bar_wheel_rate, wheel_rate_of_spring
 from .hardware import AxleHardware, Springs, Suspension
 from .linkages import DoubleWishbone, Geometry, MacPherson, SwingArm
@@ -15,7 +15,7 @@ from .specs import AXLES, DOUBLE_WISHBONE_POINTS, OTHER, SPRING_PARTS, SPRINGS, 
 
 
 def check_keys(table: Mapping[str, Any], valid: tuple[str, ...], where: str) -> None:
-    """Reject a key of ``table`` not in ``valid``, suggesting the nearest (as `rolldesign.files` does)."""
+    """Reject a key of ``table`` not in ``valid``, suggesting the nearest (as `rolldesign.car.files` does)."""
     for key in table:
         if key not in valid:
             raise InputError(f"{where}: unknown key {key!r}{suggest(key, valid)}")

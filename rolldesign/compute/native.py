@@ -1,13 +1,13 @@
 """Bulk evaluation compiled to machine code: CasADi-generated C in a SIMD loop over the designs.
 
 `BulkFunction` is what `rolldesign.evaluate` calls for arrays. It runs one of two engines on the same SX
-graph, with the same inputs, outputs and broadcasting (`rolldesign.vectorize.BulkEvaluator`):
+graph, with the same inputs, outputs and broadcasting (`rolldesign.compute.vectorize.BulkEvaluator`):
 
 * `CompiledFunction`: the graph as C from CasADi's code generator (`casadi.CodeGenerator`), called per
   design inside a loop the compiler vectorises (``#pragma omp simd``), compiled once per machine with the
   system C compiler (``$CC``, else ``cc``) into a shared library in the user cache folder
   (``$XDG_CACHE_HOME/rolldesign``, else ``~/.cache/rolldesign``) and loaded with `ctypes`;
-* the numpy replay (`rolldesign.vectorize.NumpyFunction`), the fallback: where no compiler exists, the
+* the numpy replay (`rolldesign.compute.vectorize.NumpyFunction`), the fallback: where no compiler exists, the
   build fails (a one-line note on stderr, never an error), ``ROLLDESIGN_COMPILE=0``, or the job is too
   small for a build to pay back (`BulkFunction.should_build`).
 
@@ -45,8 +45,8 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from .errors import InputError
-from .output import write_atomic
+from ..errors import InputError
+from ..output import write_atomic
 from .simd_source import _VECTOR_LIBM, BLOCK, CodeError, source
 from .vectorize import BulkEvaluator, NumpyFunction, Workspace
 
@@ -318,7 +318,7 @@ class BulkFunction:
         threads: int | None = None,
         out: Workspace | None = None,
     ) -> list[np.ndarray]:
-        """`rolldesign.vectorize.BulkEvaluator.rows` on the engine `engine` picks for this batch."""
+        """`rolldesign.compute.vectorize.BulkEvaluator.rows` on the engine `engine` picks for this batch."""
         designs = int(np.prod(np.broadcast_shapes(*(np.shape(row) for rows in inputs for row in rows))))
         engine = self.engine(designs)
         tic = time.perf_counter()

@@ -5,7 +5,7 @@ changes the study's car by
 
 - overrides of any `Vehicle` field (``mass = "1850 kg"``, ``cg_to_front_axle = "1.25 m"``; a ``mass``
   without ``sprung_mass`` moves the sprung mass by the same amount: what is added is sprung), or
-- a ``payload = [{ mass = ..., x = ..., z = ... }]`` of point masses (`rolldesign.payload`, section 11;
+- a ``payload = [{ mass = ..., x = ..., z = ... }]`` of point masses (`rolldesign.car.payload`, section 11;
   not together with overrides of the fields a payload sets), and/or
 - a ``[case.tyre]`` table overriding keys of the study's tyre.
 
@@ -32,13 +32,13 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from .errors import InputError, suggest
+from ..errors import InputError, suggest
+from ..params import Design, Tyre, TyreModel, Vehicle
+from ..units import to_si
 from .files import build_tyres, check_keys
 from .mf_coefficients import MagicFormulaTyres
-from .params import Design, Tyre, TyreModel, Vehicle
 from .payload import LADEN_FIELDS, PointMass, laden, payload_from_toml
 from .tyre_input import tyre_stiffnesses
-from .units import to_si
 
 #: Keys of a ``[[case]]`` table besides the `Vehicle` fields.
 CASE_KEYS = ("name", "payload", "tyre")
@@ -98,7 +98,7 @@ def at_case_loads(study_car: Vehicle, case_car: Vehicle, stated: frozenset[str] 
 
     ``stated`` lists the `Vehicle` fields the case gave explicitly: those are kept as given.
     A Magic Formula car (``.tir`` tyres, written in absolute loads) gets the K, K_c of its tyres at its
-    static loads (`rolldesign.tyre_input.tyre_stiffnesses`); a car with the linear tyre (``tyre is
+    static loads (`rolldesign.car.tyre_input.tyre_stiffnesses`); a car with the linear tyre (``tyre is
     None``) is returned unchanged.
     """
     if isinstance(case_car.tyre, MagicFormulaTyres):  # written in absolute loads: read K, K_c at the case's

@@ -2,7 +2,7 @@
 
 An input layer between the files and the model. `read_tyre_files` reads the ``file`` keys of a
 ``[tyre]`` table (both axles, or ``[tyre.front]`` / ``[tyre.rear]``; paths relative to the file that
-names them) into `rolldesign.tir.MagicFormulaTyres`. `with_tyre_stiffnesses` completes a ``[vehicle]``
+names them) into `rolldesign.car.tir.MagicFormulaTyres`. `with_tyre_stiffnesses` completes a ``[vehicle]``
 table: its cornering and camber stiffness are the tyre's dF_y/dbeta and -dF_y/dgamma at each axle's
 static tyre load and zero slip (`rolldesign.model.magic_formula.stiffnesses`); given values must agree
 within 1 %, else the file's value is used and a one-line `InputWarning` says so. `linear_car` does the
@@ -19,11 +19,11 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InputError, InputWarning
+from ..errors import InputError, InputWarning
+from ..model.geometry import static_wheel_load_front, static_wheel_load_rear
+from ..model.magic_formula import stiffnesses
+from ..params import Vehicle, checked_value, is_required
 from .mf_coefficients import MagicFormulaTyres
-from .model.geometry import static_wheel_load_front, static_wheel_load_rear
-from .model.magic_formula import stiffnesses
-from .params import Vehicle, checked_value, is_required
 from .tir import read_tir
 
 AXLES = ("front", "rear")
@@ -57,7 +57,7 @@ def read_tyre_files(table: Mapping[str, Any], base: Path | None = None) -> Magic
     ------
     InputError
         A key other than ``file``, an axle without a file, a path that is not a string, or any error
-        of `rolldesign.tir.read_tir` (naming the ``.tir`` file, its line and key).
+        of `rolldesign.car.tir.read_tir` (naming the ``.tir`` file, its line and key).
     """
     files: dict[str, Path] = {}
     for key, value in table.items():

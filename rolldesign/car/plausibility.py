@@ -20,7 +20,7 @@ import numbers
 import warnings
 from collections.abc import Mapping
 
-from .errors import PlausibilityWarning
+from ..errors import PlausibilityWarning
 
 #: field -> (lowest, highest) plausible value for a road car, SI. Design fields may be 0 where a car
 #: can have none (camber and roll-steer rates); ranges are wide on purpose: they catch unit slips
@@ -124,8 +124,8 @@ def check_fields(values: Mapping[str, object], units: Mapping[str, str], section
 def warn_if_implausible_speed(value: object, where: str) -> None:
     """`warn_if_implausible` for a speed as given (a number in m/s or a unit string); a speed that is not
     one, or not > 0, is left to the caller's error."""
-    from .errors import InputError
-    from .units import to_si
+    from ..errors import InputError
+    from ..units import to_si
 
     try:
         speed = to_si(value, "m/s", where)

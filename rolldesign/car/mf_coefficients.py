@@ -1,4 +1,4 @@
-"""The coefficients of a Magic Formula tyre file (frozen, validated): what `rolldesign.tir` reads.
+"""The coefficients of a Magic Formula tyre file (frozen, validated): what `rolldesign.car.tir` reads.
 
 `MagicFormulaCoefficients` holds one ``.tir`` file's pure-slip lateral part (docs/tyres.md, "Magic
 Formula tyres"), `MagicFormulaTyres` those of both axles of a car; `parameter_names` is the order of
@@ -12,7 +12,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
-from .errors import InputError
+from ..errors import InputError
 
 #: FITTYP -> version label.
 VERSIONS = {6: "5.2", 21: "5.2", 61: "6.1", 62: "6.2"}

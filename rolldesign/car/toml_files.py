@@ -10,7 +10,7 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
-from .errors import InputError, suggest
+from ..errors import InputError, suggest
 
 #: Top-level tables a rolldesign file may hold; a study adds its own to this set.
 KNOWN_TABLES = {

@@ -3,7 +3,7 @@
 CasADi's code generator (`casadi.CodeGenerator`) writes the body of an SX Function as a list of scalar
 statements reading ``arg[i][j]`` and writing ``res[i][j]``. `source` moves that body into loops over the
 designs of a block (``#pragma omp simd``): the reads and writes become design ``k`` of each input and
-output row, so the compiler vectorises across designs. `rolldesign.native` compiles, caches and loads
+output row, so the compiler vectorises across designs. `rolldesign.compute.native` compiles, caches and loads
 the result.
 """
 

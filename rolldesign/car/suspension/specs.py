@@ -6,8 +6,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from ..errors import InputError
-from ..params import ANY, NON_NEGATIVE, POSITIVE, checked
+from ...errors import InputError
+from ...params import ANY, NON_NEGATIVE, POSITIVE, checked
 from .equations import Point
 
 AXLES = ("front", "rear")

@@ -1,7 +1,7 @@
 """Validated suspension hardware of one car (theory section 12) and the roll parameters it implies.
 
 Frozen dataclasses; their values are SI floats (or numpy arrays), checked on construction. The
-arithmetic is that of `rolldesign.suspension.equations`; any quantity may be replaced by a CasADi SX
+arithmetic is that of `rolldesign.car.suspension.equations`; any quantity may be replaced by a CasADi SX
 expression (`AxleHardware.roll_parameters`), which is how the optimiser varies hardware.
 """
 
@@ -11,7 +11,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from ..errors import InputError, suggest
+from ...errors import InputError, suggest
 from .equations import (
     Expr,
     roll_steer,

@@ -10,11 +10,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .errors import InputError
+from ..errors import InputError
+from ..output import write_atomic
+from ..params import Design, Tyre, TyreModel, Vehicle
+from ..units import convert
 from .mf_coefficients import MagicFormulaTyres
-from .output import write_atomic
-from .params import Design, Tyre, TyreModel, Vehicle
-from .units import convert
 
 _DIMENSIONLESS = ("", "dimensionless")
 

@@ -6,9 +6,9 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any, TypeVar
 
-from .errors import InputError
+from ..errors import InputError
+from ..params import Design, Tyre, TyreModel, Vehicle, checked_value, is_required
 from .mf_coefficients import MagicFormulaTyres
-from .params import Design, Tyre, TyreModel, Vehicle, checked_value, is_required
 from .plausibility import check_fields
 from .suspension import DERIVED, Suspension, suspension_from_table
 from .toml_files import KNOWN_TABLES, check_keys, read_toml  # noqa: F401 (the file layer's names)
@@ -38,7 +38,7 @@ def missing_keys(cls: type, names: list[str]) -> str:
 
 
 def warn_implausible(obj: Vehicle | Design | Tyre, section: str, names: Iterable[str] | None = None) -> None:
-    """`rolldesign.plausibility` remarks on the fields ``names`` (default: all) of a car read from a file."""
+    """`rolldesign.car.plausibility` remarks on the fields ``names`` (default: all) of a car read from a file."""
     names = obj.field_names() if names is None else names
     check_fields({n: getattr(obj, n) for n in names}, {n: obj.field_info(n)["unit"] for n in names}, section)
 
@@ -109,7 +109,7 @@ def car_parts(
     may then not also give; the unsprung masses go into the vehicle and ``sprung_mass`` follows from
     (12.14) (if it is also given it must agree to within `SPRUNG_MASS_ROUNDING`). A ``[tyre]`` table
     with ``file = ...`` (paths relative to ``base``) gives Magic Formula tyres, whose stiffnesses at the
-    static loads are the vehicle's (`rolldesign.tyre_input`).
+    static loads are the vehicle's (`rolldesign.car.tyre_input`).
     """
     for table in ("vehicle", "design"):
         if table not in data:
@@ -194,7 +194,7 @@ def overridden(
     A ``[tyre]`` table overrides the car's tyres key by key (`build_tyres`); on a car without tyres it
     must be complete, and makes the car load-sensitive; ``file = ...`` (relative to ``base``) puts the
     car on Magic Formula tyres. A car on ``.tir`` tyres gets its stiffnesses from them again at its new
-    static loads (`rolldesign.tyre_input.complete_vehicle`).
+    static loads (`rolldesign.car.tyre_input.complete_vehicle`).
     """
     changes: dict[str, dict[str, Any]] = {}
     for name, cls in (("vehicle", Vehicle), ("design", Design)):
@@ -315,6 +315,6 @@ def load(path: str | Path) -> tuple[Vehicle, Design]:
 
 
 def load_with_suspension(path: str | Path) -> tuple[Vehicle, Design, Suspension | None]:
-    """`load`, and the car's `rolldesign.suspension.Suspension` (None without ``[suspension]``)."""
+    """`load`, and the car's `rolldesign.car.suspension.Suspension` (None without ``[suspension]``)."""
     data = read_toml(path)  # checks that path is one
     return car_and_suspension_of(data, str(path), Path(path).parent)

@@ -13,8 +13,8 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from .errors import InputError, suggest
-from .params import NON_NEGATIVE, POSITIVE, Design, Vehicle, checked
+from ..errors import InputError, suggest
+from ..params import NON_NEGATIVE, POSITIVE, Design, Vehicle, checked
 
 #: The `Vehicle` fields a payload sets (a load case may not also override them explicitly).
 LADEN_FIELDS = (

@@ -1,0 +1,5 @@
+"""``python -m rolldesign.cli``: the ``rolldesign`` program."""
+
+from . import run
+
+run()
