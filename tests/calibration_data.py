@@ -10,7 +10,7 @@ import numpy as np
 import scipy.signal
 
 import rolldesign as rd
-from rolldesign.test_files import Measurement
+from rolldesign.car.test_files import Measurement
 
 RAMP = 0.15  # s: the steer ramp of a step test
 STEER = np.radians(1.5)  # road-wheel step amplitude

@@ -22,8 +22,8 @@ from conftest import SEDAN
 
 import rolldesign as rd
 from rolldesign.calibration import predictions
+from rolldesign.car.test_file_writer import write_test
 from rolldesign.model.symbols import design_values, vehicle_values
-from rolldesign.test_file_writer import write_test
 
 V = 80 / 3.6
 NAMES = ("yaw_inertia", "cornering_stiffness_front", "cornering_stiffness_rear")

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import rolldesign as rd
-from rolldesign.test_file_writer import write_test
+from rolldesign.car.test_file_writer import write_test
 
 STEP = """# test: step_steer
 # speed: 80 km/h

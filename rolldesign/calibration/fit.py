@@ -8,10 +8,10 @@ from collections.abc import Iterable, Mapping
 
 import numpy as np
 
+from ..car.test_files import Measurement, read_test
 from ..errors import CalibrationWarning, InputError, suggest
 from ..model.symbols import design_values, vehicle_values
 from ..params import NON_NEGATIVE, POSITIVE, Design, Vehicle, car_field_info
-from ..test_files import Measurement, read_test
 from ..units import to_si
 from . import least_squares
 from .kc import kc_roll

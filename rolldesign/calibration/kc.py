@@ -7,9 +7,9 @@ import warnings
 
 import numpy as np
 
+from ..car.test_files import Measurement
 from ..errors import CalibrationWarning
 from ..params import Design
-from ..test_files import Measurement
 from ..units import convert
 
 #: Design field -> the K&C channel whose slope against the roll angle it is.

@@ -7,11 +7,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..car.test_files import Measurement
 from ..model.compiled import tyre_kind, tyre_values
 from ..model.symbols import design_values, vehicle_values
 from ..model.three_dof import state_space
 from ..params import Design, Vehicle
-from ..test_files import Measurement
 from . import predictions
 
 #: Measured channel -> its name in the prediction, per test kind.

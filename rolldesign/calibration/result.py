@@ -9,9 +9,9 @@ from functools import cached_property
 
 import numpy as np
 
+from ..car.test_files import DISPLAY_UNITS, SI_UNITS, Measurement
 from ..params import Design, Vehicle, car_field_info
 from ..report import format_number
-from ..test_files import DISPLAY_UNITS, SI_UNITS, Measurement
 from ..units import convert
 from .least_squares import Fit
 from .metrics import correlation_metrics

@@ -3,7 +3,7 @@ the model before and after calibration, one axes per channel, and the residual b
 
 from __future__ import annotations
 
-from ..test_files import DISPLAY_UNITS, SI_UNITS
+from ..car.test_files import DISPLAY_UNITS, SI_UNITS
 from ..units import convert
 from .style import GRID, axis_label, figure, figure_legend, kmh
 

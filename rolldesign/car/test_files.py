@@ -22,8 +22,8 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InputError, suggest
-from .units import to_si
+from ..errors import InputError, suggest
+from ..units import to_si
 
 #: Test kind -> (required channels, optional channels). ``steer_angle`` may be replaced by
 #: ``steering_wheel_angle`` with a ``steering_ratio``.

@@ -9,10 +9,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError, suggest
-from .output import write_atomic
+from ..errors import InputError, suggest
+from ..output import write_atomic
+from ..units import convert
 from .test_files import DISPLAY_UNITS, KINDS, SI_UNITS
-from .units import convert
 
 
 def write_test(
