@@ -66,6 +66,14 @@ def _identified_subspace(Jw: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.nda
     return s, Vt.T, keep
 
 
+def _leverage(Jw: np.ndarray) -> np.ndarray:
+    """Diagonal of the hat matrix J (J'J)^+ J' over the identified directions: the degrees of freedom
+    each value gives to the fit (they sum to the number of identified directions, C8)."""
+    s, V, keep = _identified_subspace(Jw)
+    U = Jw @ V[:, keep] / s[keep]
+    return np.sum(U**2, axis=1)
+
+
 def levenberg_marquardt(model: Model, theta0, measured, sigma_of_value, lower, upper, prior=None):
     """Minimise |r|^2 over the identified directions within the bounds (C7).
 
@@ -133,7 +141,8 @@ def fit(model: Model, theta0, measured, channel_of_value, lower, upper, prior=No
         )
         iterations += its
         rss = np.bincount(channel, weights=(prediction - measured) ** 2, minlength=channels)
-        dof = np.maximum(counts - len(theta) * counts / counts.sum(), 1.0)
+        leverage = _leverage(weighted(prediction, J, theta, measured, noise[channel], None)[1])
+        dof = np.maximum(counts - np.bincount(channel, weights=leverage, minlength=channels), 1.0)
         previous, noise = noise, np.maximum(np.sqrt(rss / dof), 1e-12 * spans)
         if np.all(np.abs(noise / previous - 1) < NOISE_SETTLED):
             break

@@ -34,18 +34,21 @@ def step_features(time: np.ndarray, steer: np.ndarray, yaw_rate: np.ndarray) -> 
     gain (the mean over the last `STEADY_FRACTION` of the record, per steer)."""
     tail = max(1, int(round(STEADY_FRACTION * len(time))))
     steady_steer, steady = float(np.mean(steer[-tail:])), float(np.mean(yaw_rate[-tail:]))
-    start = float(np.mean(steer[:1]))
+    # the start: the mean over the samples before the steer has moved 5 % of its change (noise averaged)
+    moved = np.abs(steer - steer[0]) >= 0.05 * abs(steady_steer - steer[0])
+    before = slice(0, max(1, int(np.argmax(moved))))
+    start, start_yaw = float(np.mean(steer[before])), float(np.mean(yaw_rate[before]))
     sign = np.sign(steady_steer - start) or 1.0
-    s, r = sign * (steer - start), sign * (yaw_rate - yaw_rate[0])
+    s, r = sign * (steer - start), sign * (yaw_rate - start_yaw)
     half = _crossing(time, s, 0.5 * sign * (steady_steer - start))
-    level = sign * (steady - yaw_rate[0])
+    level = sign * (steady - start_yaw)
     peak_index = int(np.argmax(r))
     return {
         "yaw_rate_response_time": _crossing(time, r, 0.9 * level) - half,
         "yaw_rate_peak_time": float(time[peak_index]) - half,
         "peak_yaw_rate": float(yaw_rate[peak_index]),
         "yaw_rate_overshoot": float(r[peak_index] / level - 1),
-        "yaw_rate_gain": steady / steady_steer if steady_steer else float("nan"),
+        "yaw_rate_gain": (steady - start_yaw) / (steady_steer - start) if steady_steer != start else float("nan"),
     }
 
 

@@ -153,6 +153,21 @@ class Calibration:
             {n: float(v) for n, v in zip(self.names, column) if abs(v) > 1e-3} for column in self.fit.null_directions.T
         ]
 
+    def std_of(self, metric: str, speed: object, lateral_acceleration: object = 0.0) -> tuple[float, float | None]:
+        """(value, 1 sigma) of a metric of `rolldesign.evaluate` for the calibrated car (C11); sigma None
+        where the metric depends on what the tests do not identify."""
+        from ..model.guards import operating_point
+        from .uncertainty import metric_std
+
+        return metric_std(self, metric, *operating_point(speed, lateral_acceleration))
+
+    def predicted_changes(self, result) -> list:
+        """Each target's and constraint's predicted change of a study optimised on this calibrated car, with
+        its 1 sigma (C13; `uncertainty.PredictedChange`: ``.change``, ``.std``, ``.significant``)."""
+        from .uncertainty import study_changes
+
+        return study_changes(self, result)
+
     def report(self) -> str:
         """The calibration and correlation report as text (display units)."""
         lines = ["Calibration" + ("" if self.converged else " (THE FIT DID NOT CONVERGE)")]

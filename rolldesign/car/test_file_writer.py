@@ -49,4 +49,7 @@ def write_test(
         np.asarray(v, dtype=float) * convert(1.0, SI_UNITS[c], units[c].replace("^", "**")) for c, v in channels.items()
     ]
     lines.extend(",".join(f"{x:.10g}" for x in row) for row in zip(*columns))
-    return write_atomic(path, "\n".join(lines) + "\n")
+    try:
+        return write_atomic(path, "\n".join(lines) + "\n")
+    except OSError as exc:
+        raise InputError(f"write_test: {path}: cannot write the file ({exc.strerror or exc})") from None

@@ -157,4 +157,18 @@ def build_parser() -> argparse.ArgumentParser:
     ty.add_argument("--out", metavar="DIR", help="write tyre.png (F_y against slip at each load) to DIR")
     ty.add_argument("--loads", nargs="+", type=_quantity, metavar="LOAD", help="N or '4 kN' (default: 0.5-1.5 FNOMIN)")
     ty.set_defaults(run=commands._cmd_tyre)
+
+    ca = subcommands.add_parser(
+        "calibrate",
+        parents=[debug],
+        help="fit the car to measured tests (K&C, steady state, step steer, frequency response) with sigma",
+    )
+    ca.add_argument("file", help="car TOML file: the start of the fit and every parameter not fitted")
+    ca.add_argument("tests", nargs="+", metavar="TEST", help="measured test CSV files (docs/calibration.md)")
+    ca.add_argument(
+        "--parameters", help="comma-separated Vehicle/Design fields to fit (default: what the tests identify)"
+    )
+    ca.add_argument("--out", metavar="DIR", help="write car.toml, calibration.json and the overlay figures to DIR")
+    ca.add_argument("--json", action="store_true", help="print calibration.json instead of the report")
+    ca.set_defaults(run=commands._cmd_calibrate)
     return parser

@@ -180,3 +180,35 @@ def _cmd_tyre(args: argparse.Namespace) -> int:
     if args.out:
         print(f"wrote {save_tyre_figure(curves, args.out)}")
     return 0
+
+
+def _cmd_calibrate(args: argparse.Namespace) -> int:
+    import re
+
+    from ..calibration import calibrate
+    from ..car.carfile import save
+    from ..car.files import load
+    from ..car.test_files import read_test
+    from ..output import output_folder, save_figure, write_json
+
+    vehicle, design = load(args.file)
+    tests = [read_test(path) for path in args.tests]
+    calibration = calibrate(vehicle, design, tests, parameters=args.parameters)
+    data = calibration.to_dict()
+    written = []
+    if args.out:
+        folder = output_folder(args.out)
+        provenance = [f"calibrated from {args.file} by rolldesign calibrate"]
+        provenance += [f"test {t.source} sha256 {t.sha256}" for t in tests]
+        written.append(save(folder / "car.toml", calibration.vehicle, calibration.design, title="\n".join(provenance)))
+        written.append(write_json(folder / "calibration.json", data))
+        for name, figure in calibration.figures().items():
+            stem = re.sub(r"[^A-Za-z0-9_.-]+", "_", name).strip("_") or "test"
+            written.append(save_figure(figure, folder / f"overlay_{stem}.png", dpi=110))
+    if args.json:
+        print(json.dumps(data, indent=2, allow_nan=False))
+    else:
+        print(calibration.report())
+        if written:
+            print(f"\nwrote {', '.join(str(path) for path in written)}")
+    return 0 if calibration.converged else 1
