@@ -128,3 +128,32 @@ def test_the_command_writes_the_calibrated_car_with_provenance(tmp_path, capsys)
         "rolldesign calibrate: error: parameters: 'yaw_inertai' is not a Vehicle or Design field"
         in capsys.readouterr().err
     )
+
+
+def test_a_fitted_design_field_the_change_sets_is_the_designs_and_the_table(car_step_calibration):
+    vehicle, design, _ = car_step_calibration
+    rng = np.random.default_rng(13)
+    tests = [
+        step_test(vehicle, design, 80 / 3.6, rng, (np.radians(0.1), 0.05, np.radians(0.02))),
+        steady_state_test(vehicle, design, SPEED, rng, (np.radians(0.02), np.radians(0.01), 0)),
+    ]
+    names = ["cornering_stiffness_front", "cornering_stiffness_rear", "roll_steer_rear"]
+    calibration = rd.calibrate(vehicle, design, tests, parameters=names)
+    assert calibration.std["roll_steer_rear"] is not None
+    changed = calibration.design.replace(roll_steer_rear=0.08)
+    change = predicted_change(calibration, changed, "understeer_gradient", SPEED)
+    after = rd.evaluate(calibration.vehicle, changed, SPEED, metrics="understeer_gradient")["understeer_gradient"]
+    assert change.after == pytest.approx(after, rel=1e-12)  # the design's 0.08, not the fitted value
+    # its sigma: that of the "before" value alone (the "after" no longer depends on the fitted roll steer)
+    before_sigma = metric_std(calibration, "understeer_gradient", SPEED)[1]
+    assert change.std is not None and change.std != pytest.approx(before_sigma, rel=1e-3)
+    from types import SimpleNamespace
+
+    result = SimpleNamespace(
+        design=changed,
+        targets=(SimpleNamespace(metric="understeer_gradient", speed=SPEED, lateral_acceleration=None),),
+        constraints=(),
+    )
+    table = calibration.changes_report(result).splitlines()
+    assert table[0].split()[:5] == ["requirement", "before", "after", "change", "1"]
+    assert table[1].startswith("understeer_gradient") and " deg/g" in table[1]

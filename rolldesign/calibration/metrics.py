@@ -4,10 +4,14 @@ test (ISO 4138). Measured and model are treated alike, so each metric's error is
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 #: A step's steady state is the mean over this last fraction of the record.
 STEADY_FRACTION = 0.1
+#: A yaw-rate peak less than this above the steady state is no peak: its time is undefined (NaN).
+PEAK_THRESHOLD = 0.01
 
 
 def normalised_rms(model: np.ndarray, measured: np.ndarray) -> float:
@@ -30,8 +34,9 @@ def _crossing(time: np.ndarray, values: np.ndarray, level: float) -> float:
 
 def step_features(time: np.ndarray, steer: np.ndarray, yaw_rate: np.ndarray) -> dict[str, float]:
     """ISO 7401 features of a step steer (SI): the response time from 50 % of the steer to 90 % of the
-    steady yaw rate, the peak response time, the peak yaw rate, the overshoot and the steady yaw-rate
-    gain (the mean over the last `STEADY_FRACTION` of the record, per steer)."""
+    steady yaw rate, the peak response time (NaN for a peak within `PEAK_THRESHOLD` of the steady state),
+    the peak yaw rate, the overshoot and the steady yaw-rate gain (the mean over the last
+    `STEADY_FRACTION` of the record, per steer)."""
     tail = max(1, int(round(STEADY_FRACTION * len(time))))
     steady_steer, steady = float(np.mean(steer[-tail:])), float(np.mean(yaw_rate[-tail:]))
     # the start: the mean over the samples before the steer has moved 5 % of its change (noise averaged)
@@ -45,7 +50,9 @@ def step_features(time: np.ndarray, steer: np.ndarray, yaw_rate: np.ndarray) -> 
     peak_index = int(np.argmax(r))
     return {
         "yaw_rate_response_time": _crossing(time, r, 0.9 * level) - half,
-        "yaw_rate_peak_time": float(time[peak_index]) - half,
+        "yaw_rate_peak_time": float(time[peak_index]) - half
+        if r[peak_index] > (1 + PEAK_THRESHOLD) * level
+        else math.nan,
         "peak_yaw_rate": float(yaw_rate[peak_index]),
         "yaw_rate_overshoot": float(r[peak_index] / level - 1),
         "yaw_rate_gain": (steady - start_yaw) / (steady_steer - start) if steady_steer != start else float("nan"),

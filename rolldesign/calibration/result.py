@@ -168,6 +168,22 @@ class Calibration:
 
         return study_changes(self, result)
 
+    def changes_report(self, result) -> str:
+        """`predicted_changes` as a table in display units; a change within 2 sigma is marked unresolved."""
+        from ..model.registry import metric_info
+        from ..report import display_factor
+
+        lines = [f"{'requirement':28} {'before':>10} {'after':>10} {'change':>10} {'1 sigma':>10}  unit"]
+        for c in self.predicted_changes(result):
+            info = metric_info(c.metric)
+            f = display_factor(info.unit, info.display)
+            sigma = "n/a" if c.std is None else format_number(c.std * f)
+            note = {None: "  (sigma not identified)", True: "", False: "  (within 2 sigma: not resolved)"}
+            before, after, change = (format_number(x * f) for x in (c.before, c.after, c.change))
+            row = f"{c.metric:28} {before:>10} {after:>10} {change:>10} {sigma:>10}  {info.display}"
+            lines.append(row + note[c.significant])
+        return "\n".join(lines)
+
     def report(self) -> str:
         """The calibration and correlation report as text (display units)."""
         lines = ["Calibration" + ("" if self.converged else " (THE FIT DID NOT CONVERGE)")]
@@ -229,6 +245,8 @@ class Calibration:
 
 
 def _metric_text(key: str, value: float) -> str:
+    if not math.isfinite(value):
+        return "undefined"
     if key.endswith("_nrms") or key.endswith("overshoot_error"):
         return f"{100 * value:.2f} %"
     if "time" in key:

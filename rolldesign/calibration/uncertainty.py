@@ -36,14 +36,21 @@ def _metric_function(kind: str, metric: str, names: tuple[str, ...]) -> ca.Funct
 
 
 def _value_and_gradient(calibration: Calibration, metric: str, design: Design, speed: float, a_y: float):
+    """The metric and its gradient over the fitted (scaled) parameters for ``design`` on the calibrated car.
+
+    A fitted design field that ``design`` sets to another value is the design's there, not the fit's:
+    its value is passed through and its gradient is 0 (the design fixes it).
+    """
     vehicle = calibration.start_vehicle
     function = _metric_function(tyre_kind(vehicle), metric, calibration.names)
-    theta = calibration.fit.theta
-    # the fitted fields come from theta; the design's other fields (its K&C values included) from `design`
-    value, gradient = function(
-        theta, calibration.scale, vehicle_values(vehicle), design_values(design), speed, a_y, tyre_values(vehicle)
-    )
-    return float(value), np.asarray(gradient).ravel()
+    theta, scale = np.array(calibration.fit.theta, dtype=float), calibration.scale
+    fixed = np.zeros(len(theta), bool)
+    for k, name in enumerate(calibration.names):
+        if name in Design.field_names() and getattr(design, name) != getattr(calibration.design, name):
+            fixed[k], theta[k] = True, getattr(design, name) / scale[k]
+    vectors = vehicle_values(vehicle), design_values(design)
+    value, gradient = function(theta, scale, *vectors, speed, a_y, tyre_values(vehicle))
+    return float(value), np.where(fixed, 0.0, np.asarray(gradient).ravel())
 
 
 def _sigma(calibration: Calibration, gradient: np.ndarray) -> float | None:
