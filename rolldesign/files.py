@@ -165,10 +165,13 @@ def _design_table(table: Any, suspension: Suspension | None, vehicle: Vehicle) -
     """``[design]`` completed with the roll parameters the hardware determines (theory section 12)."""
     if suspension is None or not isinstance(table, Mapping):
         return table
-    derived = suspension.design_fields(vehicle)
+    derived = suspension.design_fields(vehicle, series=True)  # the series shares (12.5): a first pass
     for key in table:
         if key in derived:
             check_not_derived(key, suspension, "[design]")
+    if suspension.compliant():  # the whole car's roll on its tyres (12.19-12.21) reads the rest of [design]
+        first = build(Design, {**table, **{key: float(value) for key, value in derived.items()}}, "design")
+        derived = suspension.design_fields(vehicle, design=first)
     return {**table, **{key: float(value) for key, value in derived.items()}}
 
 
@@ -240,7 +243,8 @@ def _overridden_with_hardware(
     if unsprung and isinstance(table, Mapping):
         data = {**data, "vehicle": _vehicle_table({"mass": vehicle.mass, **table}, suspension)}
     vehicle, design = overridden(vehicle, design, data, base)
-    return vehicle, design.replace(**{key: float(value) for key, value in suspension.design_fields(vehicle).items()})
+    implied = suspension.design_fields(vehicle, design=design)
+    return vehicle, design.replace(**{key: float(value) for key, value in implied.items()})
 
 
 def car_of(

@@ -63,7 +63,7 @@ def test_the_report_and_json_show_the_hardware_and_the_roll_parameters_it_implie
     assert "Roll parameters the hardware implies" in report and "camber_rate_front" in report
     data = result.to_dict(timing=False)
     bar = data["variables"]["suspension.front.anti_roll_bar_wheel_rate"]
-    assert bar["before"] == pytest.approx(2 * 1580 * 0.6**2 / 0.2**2)
+    assert bar["before"] == pytest.approx(2 * 1815 * 0.6**2 / 0.2**2)
     assert bar["after"] == result.suspension.front.springs.anti_roll_bar_wheel_rate
     implied = data["implied_roll_parameters"]["roll_centre_height_front"]
     assert implied["after"] == result.design.roll_centre_height_front
@@ -177,7 +177,7 @@ def test_a_swing_arm_car_designs_its_instant_centre(tmp_path):
     _, _, suspension = load_with_suspension(car)
     length = result.variable_value("suspension.front.swing_arm_length")
     height = result.variable_value("suspension.front.instant_centre_height")
-    share = suspension.front.springs.roll_share(1.55)
+    share = result.suspension.shares(result.vehicle, result.design)["front"]  # (12.20) at the design found
     assert result.design.roll_centre_height_front == pytest.approx(height * 0.775 / length, rel=1e-9)
     assert result.design.camber_rate_front == pytest.approx(1 - share * 0.775 / length, rel=1e-9)
     m = rd.evaluate(result.vehicle, result.design, 25.0)

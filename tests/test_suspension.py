@@ -336,7 +336,7 @@ def test_sedan_hardware_implies_the_sedan_roll_parameters():
     assert isinstance(suspension.front.geometry, sus.DoubleWishbone)
     assert isinstance(suspension.rear.geometry, sus.MacPherson)
     assert suspension.front.springs.wheel_rate == pytest.approx(45e3 * 0.95**2)
-    assert suspension.front.springs.anti_roll_bar_wheel_rate == pytest.approx(2 * 1580 * 0.36 / 0.04)
+    assert suspension.front.springs.anti_roll_bar_wheel_rate == pytest.approx(2 * 1815 * 0.36 / 0.04)
 
 
 def test_a_car_through_its_hardware_and_through_the_roll_parameters_it_implies_has_identical_metrics(tmp_path):
@@ -584,7 +584,11 @@ def test_a_variant_of_a_hardware_car_keeps_its_hardware_consistent(tmp_path):
     vehicle, design = rd.load(variant)
     _, _, suspension = load_with_suspension(SEDAN_HARDWARE)
     assert vehicle.sprung_mass == 1600.0 - 150.0
-    assert design.roll_stiffness_front == pytest.approx(suspension.front.springs.roll_stiffness(1.60), rel=1e-15)
+    # the whole car's roll on its tyres (12.19-12.21) at the variant's mass and tread
+    share = suspension.shares(vehicle, design)["front"]
+    k_s = sus.suspension_roll_stiffness(suspension.front.springs.wheel_rate, 32670.0, 1.60)
+    assert design.roll_stiffness_front == pytest.approx(share * k_s, rel=1e-12)
+    assert share < suspension.front.springs.roll_share(1.60)  # below the series factor of (12.5)
     assert design.roll_centre_height_front == pytest.approx(suspension.front.geometry.roll_centre_height(1.60))
     variant.write_text(f'car = "{SEDAN_HARDWARE}"\n[vehicle]\nsprung_mass = "1400 kg"\n')
     with pytest.raises(rd.InputError, match="vehicle.sprung_mass = 1400 kg: expected mass - unsprung masses = 1350 kg"):

@@ -42,9 +42,19 @@ def structure_of(study: Study) -> Structure:
         constraint_cases=tuple(case_index(study, c) for c in study.constraints),
         objective_cases=objective_cases(study),
         worst_case=study.objective.worst_case,
-        suspension=study.suspension if any(is_hardware_variable(v.name) for v in study.variables) else None,
+        suspension=_nlp_suspension(study),
         shared_points=_shared_points(study),
     )
+
+
+def _nlp_suspension(study: Study):
+    """The hardware the NLP recomputes roll parameters from: with hardware variables, or on compliant tyres
+    (their roll parameters follow the whole car, theory 12.19-12.21, so design variables move them too)."""
+    suspension = study.suspension
+    if suspension is None:
+        return None
+    varied = any(is_hardware_variable(v.name) for v in study.variables)
+    return suspension if varied or (suspension.compliant() and study.variables) else None
 
 
 def _shared_points(study: Study) -> tuple[int, ...]:

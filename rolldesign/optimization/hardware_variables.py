@@ -69,7 +69,7 @@ def check_study(
         return
     for name in hardware:
         suspension.value(name)  # an InputError naming the nearest quantity the car has
-    implied = suspension.design_fields(vehicle)
+    implied = suspension.design_fields(vehicle, design=design)
     for name in names:
         stiffness = name in _DERIVED_STIFFNESS and any(field in implied for field in _STIFFNESS)
         if name in implied or stiffness:

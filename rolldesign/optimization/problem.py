@@ -250,9 +250,15 @@ class Problem:
         vehicle_names = Vehicle.field_names()
         self._tracks = {axle: P["vehicle"][vehicle_names.index(f"track_{axle}")] for axle in AXLES}
         self._hardware = {split_variable_name(name): x for name, x in hardware.items()}
-        if hardware:  # the roll parameters the varied hardware implies (12.1-12.11), in SX
-            tracks = SimpleNamespace(**{f"track_{axle}": track for axle, track in self._tracks.items()})
-            design.update(self.structure.suspension.design_fields(tracks, hardware))
+        suspension = self.structure.suspension
+        if hardware or (suspension is not None and suspension.compliant()):
+            # the roll parameters the hardware implies (12.1-12.21), in SX; on compliant tyres they follow
+            # the whole car (12.19-12.21): its first case's vehicle and the rest of the design
+            first = [P["vehicle"][i] for i in range(len(vehicle_names))]
+            for name in set(names) & set(VEHICLE_VARIABLES):
+                first[vehicle_names.index(name)] = value[name]
+            car = SimpleNamespace(**dict(zip(vehicle_names, first)))
+            design.update(suspension.design_fields(car, hardware, design))
         if set(names) & set(DERIVED_VARIABLES):
             front, rear = design["roll_stiffness_front"], design["roll_stiffness_rear"]
             total = value.get("roll_stiffness_total", front + rear)

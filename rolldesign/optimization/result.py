@@ -184,7 +184,7 @@ class Result:
             return {}
         return {
             name: (getattr(self.baseline, name), getattr(self.design, name))
-            for name in self.suspension.design_fields(self.vehicle)
+            for name in self.suspension.design_fields(self.vehicle, design=self.design)
         }
 
     def metric_at(self, metric: str, point: OperatingPoint) -> float:

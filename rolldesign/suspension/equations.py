@@ -39,9 +39,11 @@ def tyre_roll_stiffness(tyre_vertical_stiffness: Expr, track: Expr) -> Expr:
 
 
 def suspension_roll_share(suspension: Expr, tyres: Expr | None) -> Expr:
-    """sigma = 1 / (1 + K_phi_s / K_phi_t) [-], the body roll's share taken by the suspension (12.5).
+    """sigma = 1 / (1 + K_phi_s / K_phi_t) [-], the series factor of the springs and the tyres (12.5).
 
-    ``tyres`` None: rigid tyres, sigma = 1.
+    The suspension's share of the body roll when its elastic moment is the axle's only roll moment;
+    `suspension_share` (12.20) is the share when the tyres carry the whole load transfer. ``tyres``
+    None: rigid tyres, sigma = 1.
     """
     return 1.0 if tyres is None else 1 / (1 + suspension / tyres)
 
@@ -51,18 +53,50 @@ def roll_stiffness(suspension: Expr, tyres: Expr | None) -> Expr:
     return suspension_roll_share(suspension, tyres) * suspension
 
 
+def axle_roll_moment(
+    sprung_mass: Expr, lever_share: Expr, roll_centre: Expr, unsprung_mass: Expr, unsprung_height: Expr
+) -> Expr:
+    """mu_i = m_S (l_o / l) h_i + m_u h_u [N m per m/s^2]: an axle's roll moment on its tyres per a_y
+    besides its suspension's elastic moment (12.16); ``lever_share`` is l_r/l (front) or l_f/l (rear)."""
+    return sprung_mass * lever_share * roll_centre + unsprung_mass * unsprung_height
+
+
+def body_roll_gradient(
+    sprung_mass: Expr,
+    roll_arm: Expr,
+    gravity: Expr,
+    series_stiffness: tuple[Expr, Expr],
+    series_share: tuple[Expr, Expr],
+    moment: tuple[Expr, Expr],
+) -> Expr:
+    """G = [m_S h_s + sum (1 - sigma_i) mu_i] / (sum sigma_i K_phi_s,i - m_S g h_s) [rad per m/s^2] (12.19).
+
+    The body's roll to the ground per a_y when each axle rolls on its tyres under its whole load
+    transfer; ``series_stiffness`` (sigma_f K_phi_s,f, sigma_r K_phi_s,r) of (12.5), ``series_share``
+    (sigma_f, sigma_r), ``moment`` (mu_f, mu_r) of (12.16).
+    """
+    extra = sum((1 - share) * mu for share, mu in zip(series_share, moment))
+    return (sprung_mass * roll_arm + extra) / (sum(series_stiffness) - sprung_mass * gravity * roll_arm)
+
+
+def suspension_share(series_share: Expr, moment: Expr, tyres: Expr, gradient: Expr) -> Expr:
+    """s_i = phi_s,i / phi = sigma_i (1 - mu_i / (K_phi_t,i G)) [-]: the body roll's share taken by the
+    axle's suspension when its tyres carry the whole load transfer (12.20); K_phi,i = s_i K_phi_s,i (12.21)."""
+    return series_share * (1 - moment / (tyres * gradient))
+
+
 def roll_centre_height(instant_centre_height: Expr, swing_arm_length: Expr, track: Expr) -> Expr:
     """h = h_ic (d/2) / L [m], the kinematic roll-centre height (12.6); L = inf gives 0."""
     return instant_centre_height * (track / 2) / swing_arm_length
 
 
 def camber_rate(swing_arm_length: Expr, track: Expr, share: Expr = 1.0) -> Expr:
-    """dgamma/dphi = 1 - sigma d / (2 L) [rad/rad], + = with the roll (12.7); L = inf gives 1."""
+    """dgamma/dphi = 1 - s d / (2 L) [rad/rad], + = with the roll, s the suspension's share (12.7); L = inf gives 1."""
     return 1 - share * track / (2 * swing_arm_length)
 
 
 def roll_steer(bump_steer: Expr, track: Expr, share: Expr = 1.0) -> Expr:
-    """dalpha/dphi = sigma b d / 2 [rad/rad] from the toe curve, b + = toe-in in bump [rad/m] (12.11)."""
+    """dalpha/dphi = s b d / 2 [rad/rad] from the toe curve, b + = toe-in in bump [rad/m] (12.11)."""
     return share * bump_steer * track / 2
 
 
@@ -115,7 +149,7 @@ def roll_centre_height_of_centre(centre: tuple[Expr, Expr, Expr], track: Expr) -
 
 
 def camber_rate_of_centre(centre: tuple[Expr, Expr, Expr], track: Expr, share: Expr = 1.0) -> Expr:
-    """dgamma/dphi = 1 - sigma W (d/2) / N [rad/rad] from a homogeneous instant centre (12.10)."""
+    """dgamma/dphi = 1 - s W (d/2) / N [rad/rad] from a homogeneous instant centre (12.10)."""
     return 1 - share * centre[2] * (track / 2) / centre_denominator(centre, track)
 
 
@@ -139,6 +173,9 @@ __all__ = [
     "tyre_roll_stiffness",
     "suspension_roll_share",
     "roll_stiffness",
+    "axle_roll_moment",
+    "body_roll_gradient",
+    "suspension_share",
     "roll_centre_height",
     "camber_rate",
     "roll_steer",

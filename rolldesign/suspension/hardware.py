@@ -14,10 +14,13 @@ from typing import Any
 from ..errors import InputError, suggest
 from .equations import (
     Expr,
+    axle_roll_moment,
+    body_roll_gradient,
     roll_steer,
     roll_stiffness,
     suspension_roll_share,
     suspension_roll_stiffness,
+    suspension_share,
     tyre_roll_stiffness,
 )
 from .linkages import DoubleWishbone, Geometry, MacPherson, SwingArm
@@ -144,27 +147,45 @@ class AxleHardware:
         built = self.quantities()
         return self.geometry.denominator({**built, **values}, track) / self.geometry.denominator(built, track)
 
-    def roll_parameters(self, track: Expr, values: Mapping[str, Expr] | None = None) -> dict[str, Expr]:
-        """The axle's roll parameters that its hardware determines (keys of `DERIVED`), SI.
-
-        ``track`` is the axle's tread d [m]; ``values`` replace some of `quantities` (floats, numpy
-        arrays or CasADi SX: the optimiser's variables).
-        """
-        q = self.quantities()
+    def quantities_with(self, values: Mapping[str, Expr] | None) -> dict[str, Expr]:
+        """`quantities` with some replaced (floats, numpy arrays or CasADi SX); an unknown name is an error."""
+        q: dict[str, Expr] = dict(self.quantities())
         unknown = set(values or ()) - set(q)
         if unknown:
             name = sorted(unknown)[0]
             raise InputError(f"{name!r} is not a quantity of this axle's hardware{suggest(name, q)}")
         q.update(values or {})
-        share: Expr = 1.0
+        return q
+
+    def roll_parameters(
+        self, track: Expr, values: Mapping[str, Expr] | None = None, share: Expr | None = None
+    ) -> dict[str, Expr]:
+        """The axle's roll parameters that its hardware determines (keys of `DERIVED`), SI.
+
+        ``track`` is the axle's tread d [m]; ``values`` replace some of `quantities` (floats, numpy
+        arrays or CasADi SX: the optimiser's variables). ``share`` is the suspension's share s of the
+        body roll (12.20), which `Suspension.design_fields` computes for the whole car; None takes the
+        series factor sigma of (12.5) (exact for rigid tyres, where s = sigma = 1).
+        """
+        q = self.quantities_with(values)
         out: dict[str, Expr] = {}
         if self.springs is not None:
-            out["roll_stiffness"], share = Springs.roll_stiffness_and_share(q, track)
+            _, sigma = Springs.roll_stiffness_and_share(q, track)
+            share = sigma if share is None else share
+            out["roll_stiffness"] = share * suspension_roll_stiffness(
+                q["wheel_rate"], q["anti_roll_bar_wheel_rate"], track
+            )  # (12.21); (12.5) when share = sigma
+        share = 1.0 if share is None else share
         if self.geometry is not None:
             out["roll_centre_height"], out["camber_rate"] = self.geometry.roll_centre_and_camber(q, track, share)
         if self.bump_steer is not None:
             out["roll_steer"] = roll_steer(q["bump_steer"], track, share)
         return out
+
+    def tyre_roll_stiffness(self, track: Expr, q: Mapping[str, Expr]) -> Expr | None:
+        """K_phi_t of (12.4) [N m/rad] from the quantities ``q``, or None (rigid tyres or no springs)."""
+        tyres = q.get("tyre_vertical_stiffness") if self.springs is not None else None
+        return None if tyres is None else tyre_roll_stiffness(tyres, track)
 
 
 @dataclass(frozen=True)
@@ -184,11 +205,17 @@ class Suspension:
         """Axle name -> its hardware, for the axles that have some."""
         return {axle: getattr(self, axle) for axle in AXLES if getattr(self, axle) is not None}
 
-    def design_fields(self, vehicle: Any, values: Mapping[str, Expr] | None = None) -> dict[str, Expr]:
+    def design_fields(
+        self, vehicle: Any, values: Mapping[str, Expr] | None = None, design: Any = None, series: bool = False
+    ) -> dict[str, Expr]:
         """`Design` field name -> value for every roll parameter the hardware determines (SI).
 
-        ``vehicle`` supplies the treads (``track_front``, ``track_rear``: numbers or SX); ``values``
-        replace hardware quantities by `variable_name` (floats or CasADi SX: the optimiser's variables).
+        ``vehicle`` supplies the treads and, for compliant tyres, the masses and CG of (12.16)-(12.19)
+        (a `Vehicle` or a namespace / mapping of its fields: numbers or SX); ``values`` replace hardware
+        quantities by `variable_name` (floats or CasADi SX: the optimiser's variables); ``design`` gives
+        the roll stiffness and roll-centre height of an axle whose hardware does not (needed only with
+        compliant tyres, `shares`). ``series`` True takes the series factor sigma of (12.5) as the share
+        (a first pass that needs no ``design``; exact only for rigid tyres).
         """
         changes: dict[str, dict[str, Expr]] = {}
         for name, value in (values or {}).items():
@@ -196,14 +223,78 @@ class Suspension:
             if axle not in self.axles():
                 raise InputError(f"{name!r}: the car has no [suspension.{axle}] hardware")
             changes.setdefault(axle, {})[quantity] = value
+        shares = dict.fromkeys(AXLES) if series else self.shares(vehicle, design, changes)
         out = {}
         for axle, hardware in self.axles().items():
             try:
-                parameters = hardware.roll_parameters(getattr(vehicle, f"track_{axle}"), changes.get(axle))
+                parameters = hardware.roll_parameters(
+                    getattr(vehicle, f"track_{axle}"), changes.get(axle), shares[axle]
+                )
             except InputError as exc:
                 raise InputError(f"[suspension.{axle}]: {exc}") from None
             out.update({f"{name}_{axle}": value for name, value in parameters.items()})
         return out
+
+    def compliant(self) -> bool:
+        """True when an axle's springs are in series with compliant tyres (``tyre_vertical_stiffness``)."""
+        springs = [hw.springs for hw in self.axles().values() if hw.springs is not None]
+        return any(part.tyre_vertical_stiffness is not None for part in springs)
+
+    def shares(
+        self, vehicle: Any, design: Any = None, changes: Mapping[str, Mapping[str, Expr]] | None = None
+    ) -> dict[str, Expr | None]:
+        """Axle -> the suspension's share s of the body roll (12.20), None for rigid tyres (s = 1).
+
+        The whole car's roll (12.15)-(12.20): ``vehicle`` gives m_S, h, l_f, l_r, g and the unsprung
+        masses; an axle without springs (or without geometry) in the hardware takes its roll stiffness
+        (roll-centre height) from ``design`` (a `Design` or a mapping / namespace of its fields).
+        ``changes`` (axle -> quantity -> value) replace hardware quantities (floats or SX).
+        """
+        axles = {axle: None for axle in AXLES}
+        if not self.compliant():
+            return axles
+        field = _reader(vehicle)
+        given = _reader(design)
+        l_f, l_r = field("cg_to_front_axle"), field("cg_to_rear_axle")
+        lever = {"front": l_r / (l_f + l_r), "rear": l_f / (l_f + l_r)}
+        stiffness, sigma, tyres, moment, height = {}, {}, {}, {}, {}
+        for axle in AXLES:
+            hardware, track = self.axles().get(axle), field(f"track_{axle}")
+            q = hardware.quantities_with((changes or {}).get(axle)) if hardware is not None else {}
+            if hardware is not None and hardware.geometry is not None:
+                height[axle] = hardware.geometry.roll_centre_and_camber(q, track)[0]
+            else:
+                height[axle] = given(f"roll_centre_height_{axle}")
+            if hardware is not None and hardware.springs is not None:
+                stiffness[axle], sigma[axle] = Springs.roll_stiffness_and_share(q, track)
+                tyres[axle] = hardware.tyre_roll_stiffness(track, q)
+            else:
+                stiffness[axle], sigma[axle], tyres[axle] = given(f"roll_stiffness_{axle}"), 1.0, None
+            moment[axle] = axle_roll_moment(
+                field("sprung_mass"),
+                lever[axle],
+                height[axle],
+                field(f"unsprung_mass_{axle}"),
+                field(f"unsprung_cg_height_{axle}"),
+            )
+        roll_axis = (height["front"] * l_r + height["rear"] * l_f) / (l_f + l_r)
+        arm = field("cg_height") - roll_axis
+        pair = lambda d: (d["front"], d["rear"])  # noqa: E731
+        parts = (field("sprung_mass"), arm, field("gravity"), pair(stiffness), pair(sigma), pair(moment))
+        if all(isinstance(x, (int, float)) for x in (*parts[:3], *parts[3], *parts[4], *parts[5])):
+            if sum(parts[3]) - parts[0] * parts[2] * parts[1] <= 0:
+                # statically unstable in roll: the model reports it (section 2); keep the series shares
+                return {axle: (sigma[axle] if tyres[axle] is not None else None) for axle in AXLES}
+            if abs(body_roll_gradient(*parts)) < 1e-12:
+                raise InputError(
+                    "the body does not roll (phi / a_y = 0 of theory 12.19: a roll axis above the CG cancels the "
+                    "tyres' roll): the suspension's share of the roll is undefined"
+                )
+        gradient = body_roll_gradient(*parts)
+        for axle in AXLES:
+            if tyres[axle] is not None:
+                axles[axle] = suspension_share(sigma[axle], moment[axle], tyres[axle], gradient)
+        return axles
 
     def with_quantities(self, values: Mapping[str, float]) -> Suspension:
         """A copy with some hardware quantities changed, by `variable_name` (``"suspension.front.wheel_rate"``)."""
@@ -238,6 +329,18 @@ class Suspension:
                 out[f"unsprung_mass_{axle}"] = hardware.unsprung_mass
                 out[f"unsprung_cg_height_{axle}"] = hardware.unsprung_cg_height
         return out
+
+
+def _reader(source: Any):
+    """A function name -> value of ``source`` (an object with attributes, or a mapping)."""
+
+    def read(name: str) -> Expr:
+        if source is None:
+            raise InputError(f"{name} is needed for the compliant tyres' roll (theory 12.19) but was not given")
+        value = source[name] if isinstance(source, Mapping) else getattr(source, name)
+        return value
+
+    return read
 
 
 #: Prefix of a hardware quantity's study-variable name: ``suspension.<axle>.<quantity>``.
