@@ -12,6 +12,7 @@ from .model.compiled import expressions, registry
 from .model.flags import FLAGS
 from .model.registry import METRICS, MODE_METRICS, TYRE_METRICS
 from .model.symbols import symbols
+from .rich_display import format_number
 from .units import convert
 
 
@@ -24,12 +25,6 @@ def display_factor(unit: str, display: str) -> float:
 def display_value(value: float, unit: str, display: str) -> float:
     """``value`` (in ``unit``) expressed in the display unit (works on numpy arrays too)."""
     return value * display_factor(unit, display)
-
-
-def format_number(value: float) -> str:
-    if not math.isfinite(value):
-        return "undefined"
-    return f"{value:.4g}" if abs(value) < 1e5 else f"{value:.4e}"
 
 
 def metric_rows(result: Mapping[str, float], read_at: bool = False) -> list[tuple[str, ...]]:

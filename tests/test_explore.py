@@ -54,9 +54,11 @@ def _with(vehicle, design, section, field, value):
     return vehicle, design.replace(**{field: value})
 
 
-def test_sensitivity_table_ranks_by_elasticity(sedan):
+def test_sensitivity_ranks_by_effect_over_the_range_or_by_elasticity(sedan):
     s = sensitivity(*sedan, "100 km/h", metrics=["understeer_gradient"])
-    ranked = s.ranked("understeer_gradient")
+    effects = [abs(s.effect("understeer_gradient", name)) for name, _, _ in s.ranked("understeer_gradient")]
+    assert effects == sorted(effects, reverse=True)
+    ranked = s.ranked("understeer_gradient", by="elasticity")
     magnitudes = [abs(e) for _, _, e in ranked]
     assert magnitudes == sorted(magnitudes, reverse=True)
     assert "cornering_stiffness_front" in s.table("understeer_gradient", parameters="vehicle").splitlines()[2]

@@ -25,6 +25,8 @@ from ..model.guards import operating_point
 from ..model.registry import metric_info
 from ..output import output_folder, save_figure, write_atomic
 from ..params import Design, Vehicle
+from ..report import display_value, format_number
+from ..rich_display import html_sections, html_table, optional
 from ..units import convert, to_si
 
 #: Arrays of a `HandlingDiagram`, one value per lateral acceleration (SI, see `metric_info` for units).
@@ -97,6 +99,59 @@ class HandlingDiagram:
             {"lateral_acceleration": float(a), **{name: float(self.values[name][i]) for name in COLUMNS}}
             for i, a in enumerate(self.lateral_acceleration)
         ]
+
+    def __repr__(self) -> str:
+        g = lambda a: convert(a, "m/s**2", "g")  # noqa: E731
+        a_y = self.lateral_acceleration
+        limit = "no limit (linear tyres)"
+        if self.lateral_acceleration_limit is not None:
+            limit = f"limit {g(self.lateral_acceleration_limit):.3g} g, the {self.limit_axle} axle saturates first"
+        gradient = convert(self.linear_understeer_gradient, "rad/(m/s**2)", "deg/g")
+        return (
+            f"<HandlingDiagram at {convert(self.speed, 'm/s', 'km/h'):.4g} km/h ({self.kind} tyres): {a_y.size} points"
+            f" {g(a_y.min()):.3g} to {g(a_y.max()):.3g} g; {gradient:.4g} deg/g at 0 g; {limit}>"
+        )
+
+    def _summary_rows(self) -> list[tuple[str, str, str]]:
+        g = lambda a: format_number(convert(a, "m/s**2", "g"))  # noqa: E731
+        gradient = convert(self.linear_understeer_gradient, "rad/(m/s**2)", "deg/g")
+        rows = [
+            ("speed", format_number(convert(self.speed, "m/s", "km/h")), "km/h"),
+            ("tyres", self.kind, ""),
+            ("understeer gradient at 0 g (A' l)", format_number(gradient), "deg/g"),
+        ]
+        if self.lateral_acceleration_limit is not None:
+            rows += [
+                ("lateral acceleration limit", g(self.lateral_acceleration_limit), "g"),
+                ("limit balance (> 0: the front saturates first)", format_number(self.limit_balance), "-"),
+                ("axle that saturates first", self.limit_axle or "", ""),
+            ]
+        return rows
+
+    def _repr_html_(self, points: int = 11) -> str:
+        """The summary, and the columns at ``points`` evenly picked lateral accelerations, in display units."""
+        picks = np.unique(np.linspace(0, self.lateral_acceleration.size - 1, points).round().astype(int))
+        header = ["a_y [g]", *(f"{n} [{metric_info(n).display or '-'}]" for n in COLUMNS)]
+        rows = []
+        for i in picks:
+            cells = [format_number(convert(self.lateral_acceleration[i], "m/s**2", "g"))]
+            for name in COLUMNS:
+                info = metric_info(name)
+                cells.append(format_number(display_value(self.values[name][i], info.unit, info.display)))
+            rows.append(cells)
+        return html_sections(
+            html_table(("", "value", "unit"), self._summary_rows(), "Handling diagram"),
+            html_table(header, rows, f"{len(picks)} of its {self.lateral_acceleration.size} points"),
+        )
+
+    def to_pandas(self):
+        """One row per a_y: ``lateral_acceleration`` and every column (SI; ``attrs["units"]``). Needs
+        pandas (the ``notebook`` extra)."""
+        pd = optional("pandas", "HandlingDiagram.to_pandas")
+        frame = pd.DataFrame({"lateral_acceleration": self.lateral_acceleration, **self.values})
+        frame.attrs["units"] = {"lateral_acceleration": "m/s**2", **{n: metric_info(n).unit or "1" for n in COLUMNS}}
+        frame.attrs["speed"] = self.speed
+        return frame
 
     def to_json(self) -> str:
         """The diagram as JSON: scalars and SI arrays, with the units of every array."""

@@ -18,10 +18,13 @@ from ..errors import InputError, suggest
 from ..model.evaluation import evaluate
 from ..model.flags import FLAGS
 from ..model.guards import operating_point
+from ..model.metric_values import point_label
 from ..model.registry import metric_info
 from ..output import write_csv
 from ..params import Design, Vehicle, car_field_info
 from ..progress import counter, progress_bar
+from ..report import display_value, format_number
+from ..rich_display import html_sections, html_table, optional
 from ..units import to_si
 
 
@@ -41,23 +44,88 @@ class Sweep:
     speed: float
     lateral_acceleration: float
 
+    def _columns(self) -> tuple[list[str], list[np.ndarray]]:
+        """The long table of `to_csv` / `to_pandas`: names and one flat column each (C order, SI)."""
+        grids = np.meshgrid(*self.axes.values(), indexing="ij")
+        names = [*self.axes, "speed", "lateral_acceleration", *self.metrics, "roll_stable"]
+        n = self.roll_stable.size
+        columns = [g.ravel() for g in grids] + [np.full(n, self.speed), np.full(n, self.lateral_acceleration)]
+        columns += [np.ravel(np.broadcast_to(m, self.roll_stable.shape)) for m in self.metrics.values()]
+        return names, [*columns, self.roll_stable.ravel()]
+
+    def __repr__(self) -> str:
+        axes = " x ".join(f"{name} ({len(values)})" for name, values in self.axes.items())
+        stable = f"{int(self.roll_stable.sum())}/{self.roll_stable.size} roll-stable"
+        at = point_label(self.speed, self.lateral_acceleration)
+        return f"<Sweep of {axes} at {at}: {len(self.metrics)} metrics, {stable}>"
+
+    def _repr_html_(self) -> str:
+        axes = []
+        for name, values in self.axes.items():
+            info = car_field_info(name)
+            k = display_value(1.0, info["unit"], info["display"])
+            axes.append((name, len(values), format_number(values.min() * k), format_number(values.max() * k),
+                         info["display"]))  # fmt: skip
+        rows = []
+        for name, values in self.metrics.items():
+            info = metric_info(name)
+            shown = display_value(np.asarray(values, dtype=float), info.unit, info.display)
+            finite = shown[np.isfinite(shown)]
+            low, high = (format_number(finite.min()), format_number(finite.max())) if finite.size else ("-", "-")
+            rows.append((name, low, high, info.display, f"{shown.size - finite.size}"))
+        at = point_label(self.speed, self.lateral_acceleration)
+        stable = f"{int(self.roll_stable.sum())} of {self.roll_stable.size} points roll-stable"
+        return html_sections(
+            html_table(("swept", "points", "from", "to", "unit"), axes, f"Sweep at {at}: {stable}"),
+            html_table(("metric", "least", "largest", "unit", "undefined points"), rows, "Metrics over the grid"),
+        )
+
+    def to_pandas(self):
+        """The sweep as a DataFrame, one row per grid point (the rows of `to_csv`), SI; the column
+        units are in ``attrs["units"]``. Needs pandas (the ``notebook`` extra)."""
+        pd = optional("pandas", "Sweep.to_pandas")
+        names, columns = self._columns()
+        frame = pd.DataFrame(dict(zip(names, columns)))
+        frame.attrs["units"] = {name: unit for name, unit in zip(names, self._units())}
+        return frame
+
+    def _units(self) -> list[str]:
+        return [
+            *(car_field_info(name)["unit"] or "1" for name in self.axes),
+            "m/s",
+            "m/s**2",
+            *(metric_info(name).unit or "1" for name in self.metrics),
+            "1",
+        ]
+
+    def to_xarray(self):
+        """The sweep as an ``xarray.Dataset``: one dimension per swept quantity (its values, SI, as the
+        coordinate; ``units``, ``display_units`` and ``long_name`` as attributes), every metric and
+        ``roll_stable`` as variables over them, the operating point in ``attrs``. Needs xarray (the
+        ``notebook`` extra)."""
+        xr = optional("xarray", "Sweep.to_xarray")
+        dims = tuple(self.axes)
+        coords = {}
+        for name, values in self.axes.items():
+            info = car_field_info(name)
+            attrs = {"units": info["unit"] or "1", "display_units": info["display"], "long_name": info["description"]}
+            coords[name] = (name, np.asarray(values), attrs)
+        variables = {}
+        for name, values in self.metrics.items():
+            info = metric_info(name)
+            attrs = {"units": info.unit or "1", "display_units": info.display, "long_name": info.description}
+            variables[name] = (dims, np.array(np.broadcast_to(values, self.roll_stable.shape)), attrs)
+        variables["roll_stable"] = (dims, self.roll_stable.copy(), {"long_name": "K_phi - m_S g h_s > 0"})
+        attrs = {"speed": self.speed, "speed_units": "m/s", "lateral_acceleration": self.lateral_acceleration}
+        return xr.Dataset(variables, coords=coords, attrs={**attrs, "lateral_acceleration_units": "m/s**2"})
+
     def to_csv(self, path) -> Path:
         """Write the sweep as CSV (atomically), one row per grid point in C order: the swept values, the
         operating point, every metric and ``roll_stable``, SI; the header names each column with its SI
         unit (``roll_steer_rear [rad/rad]``). NaN (no value there) is an empty cell. Returns the path."""
-        grids = np.meshgrid(*self.axes.values(), indexing="ij")
-        header = [f"{name} [{car_field_info(name)['unit']}]" for name in self.axes]
-        header += ["speed [m/s]", "lateral_acceleration [m/s**2]"]
-        header += [f"{name} [{metric_info(name).unit or '1'}]" for name in self.metrics]
-        columns = [g.ravel() for g in grids]
-        columns += [np.ravel(np.broadcast_to(m, self.roll_stable.shape)) for m in self.metrics.values()]
-        stable = self.roll_stable.ravel()
-        n = len(self.axes)
-        rows = (
-            [*(float(c[i]) for c in columns[:n]), self.speed, self.lateral_acceleration,
-             *(float(c[i]) for c in columns[n:]), bool(stable[i])]
-            for i in range(stable.size)
-        )  # fmt: skip
+        names, columns = self._columns()
+        header = [f"{name} [{unit}]" for name, unit in zip(names[:-1], self._units())]
+        rows = ([float(c[i]) for c in columns[:-1]] + [bool(columns[-1][i])] for i in range(self.roll_stable.size))
         return write_csv(path, [*header, "roll_stable"], rows)
 
 

@@ -33,6 +33,7 @@ from .compiled import (
 )
 from .flags import compute_flags, raise_for_steady_state
 from .guards import check_roll_stability, operating_point
+from .metric_values import Metrics
 from .registry import CONDITIONAL, TRANSIENT_METRICS, TYRE_METRICS
 from .symbols import design_values, vehicle_values
 
@@ -128,7 +129,7 @@ def evaluate(
     metrics: Sequence[str] | None = None,
     progress: Callable[[int, int], None] | None = None,
     out: Workspace | None = None,
-) -> dict[str, Any]:
+) -> Metrics:
     """Metrics of a car at a speed (and steady lateral acceleration), SI; for one car or millions.
 
     Parameters
@@ -157,8 +158,10 @@ def evaluate(
 
     Returns
     -------
-    dict
-        Metric name -> SI value (see `METRICS` and, for a car with load-sensitive tyres,
+    Metrics
+        A dict (`rolldesign.model.metric_values.Metrics`, which also shows itself as a table in
+        Jupyter and has ``to_pandas()``): metric name -> SI value (see `METRICS` and, for a car
+        with load-sensitive tyres,
         `TYRE_METRICS` for units), then the flags of `FLAGS` (1.0/0.0): where a flag is 0.0 the
         metrics it covers are NaN, never a silent number. For one car, ``characteristic_speed`` is
         present only for an understeering car and ``critical_speed`` only for an oversteering one
@@ -201,7 +204,8 @@ def evaluate(
     flags = compute_flags(raw, kind, wanted, speed, residuals, a_y, batch)
     if batch:
         result = {name: np.broadcast_to(raw[name], shape) for name in wanted}
-        return result | {name: np.broadcast_to(np.asarray(flag, dtype=float), shape) for name, flag in flags.items()}
+        result |= {name: np.broadcast_to(np.asarray(flag, dtype=float), shape) for name, flag in flags.items()}
+        return Metrics.read_at(result, speed, a_y, _varied_inputs(vehicle, design, speed, a_y))
     check_roll_stability(float(raw["effective_roll_stiffness"]))
     if kind != "linear":
         raise_for_steady_state(float(a_y), raw, flags)
@@ -209,7 +213,16 @@ def evaluate(
     for name in CONDITIONAL & set(wanted):
         if not math.isfinite(result[name]):
             del result[name]
-    return result | {name: float(flag) for name, flag in flags.items()}
+    return Metrics.read_at(result | {name: float(flag) for name, flag in flags.items()}, speed, a_y)
+
+
+def _varied_inputs(vehicle: Vehicle, design: Design, speed: Any, a_y: Any) -> dict[str, np.ndarray]:
+    """The array-valued inputs of a bulk evaluation (field name -> array, SI): the columns that tell
+    the designs of `Metrics.to_pandas` apart."""
+    fields = {name: getattr(vehicle, name) for name in Vehicle.field_names()}
+    fields |= {name: getattr(design, name) for name in Design.field_names()}
+    fields |= {"speed": speed, "lateral_acceleration": a_y}
+    return {name: np.asarray(value) for name, value in fields.items() if isinstance(value, np.ndarray) and value.ndim}
 
 
 __all__ = ["evaluate", "wanted_metrics"]

@@ -8,10 +8,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from ..model.registry import metric_info
 from ..progress import progress_bar
+from ..report import display_value, format_number
+from ..rich_display import html_table, optional
 from .result import Result
 from .solve import optimize
 from .study import KNOWN_METRICS, Constraint, Objective, Study
+from .variables import variable_units
 
 #: Small change penalty that makes each point of the front unique where the metrics leave freedom.
 REGULARISATION = 1e-6
@@ -40,6 +44,59 @@ class ParetoFront:
     @property
     def iterations(self) -> int:
         return sum(r.iterations for r in self.results)
+
+    def _shown(self, objective: Objective, values: np.ndarray) -> np.ndarray:
+        info = metric_info(objective.metric)
+        return display_value(np.asarray(values, dtype=float), info.unit, info.display)
+
+    def _labels(self) -> tuple[str, str]:
+        return tuple(
+            f"{o.metric} ({o.sense}{', at ' + o.point.label() if o.point.label() else ''})"
+            for o in (self.first_objective, self.second_objective)
+        )
+
+    def __repr__(self) -> str:
+        first, second = self.first_objective, self.second_objective
+        a, b = self._shown(first, self.first), self._shown(second, self.second)
+        unit = lambda o: metric_info(o.metric).display  # noqa: E731
+        return (
+            f"<ParetoFront of {first.metric} against {second.metric}: {len(self.results)} points, "
+            f"{int(self.success.sum())} solved; {first.metric} {format_number(a[0])} to {format_number(a[-1])} "
+            f"{unit(first)}, {second.metric} {format_number(b[0])} to {format_number(b[-1])} {unit(second)}>"
+        )
+
+    def _repr_html_(self) -> str:
+        first, second = self.first_objective, self.second_objective
+        variables = self.results[0].variables if self.results else ()
+        header = [
+            "point",
+            *(f"{label} [{metric_info(o.metric).display or '-'}]" for label, o in zip(self._labels(), (first, second))),
+            "",
+            *(f"{name} [{variable_units(name)[1] or '-'}]" for name in variables),
+        ]
+        a, b = self._shown(first, self.first), self._shown(second, self.second)
+        rows = []
+        for k, result in enumerate(self.results):
+            cells = [str(k + 1), format_number(a[k]), format_number(b[k]), "pass" if self.success[k] else "FAIL"]
+            for name in variables:
+                unit, display, _ = variable_units(name)
+                cells.append(format_number(display_value(result.variable_value(name), unit, display)))
+            rows.append(cells)
+        caption = f"Pareto front: {len(rows)} points from the optimum of {first.metric} to that of {second.metric}"
+        return html_table(header, rows, caption)
+
+    def to_pandas(self):
+        """One row per point of the front: both metrics, ``success`` and every variable (SI;
+        ``attrs["units"]``). Needs pandas (the ``notebook`` extra)."""
+        pd = optional("pandas", "ParetoFront.to_pandas")
+        first, second = self.first_objective.metric, self.second_objective.metric
+        variables = self.results[0].variables if self.results else ()
+        columns = {first: self.first, second: self.second, "success": self.success}
+        columns |= {name: [r.variable_value(name) for r in self.results] for name in variables}
+        frame = pd.DataFrame(columns, index=pd.RangeIndex(1, len(self.results) + 1, name="point"))
+        units = {first: metric_info(first).unit or "1", second: metric_info(second).unit or "1"}
+        frame.attrs["units"] = units | {name: variable_units(name)[0] or "1" for name in variables}
+        return frame
 
 
 def _objective(spec: str | Objective) -> Objective:

@@ -12,6 +12,7 @@ from ..model.registry import metric_info
 from ..output import write_csv
 from ..params import Design, Vehicle, car_field_info
 from ..report import display_factor, display_value, finite_or_none, format_number, format_table, json_safe
+from .result_display import ResultDisplay
 from .result_tables import CSV_HEADER, cases_table, csv_rows
 from .study import OperatingPoint
 from .variables import baseline_value, variable_units
@@ -127,8 +128,8 @@ class RequirementSensitivity:
         return json_safe(asdict(self))
 
 
-@dataclass(frozen=True)
-class Result:
+@dataclass(frozen=True, repr=False)  # repr, _repr_html_ and to_pandas: ResultDisplay
+class Result(ResultDisplay):
     """The outcome of `optimize`.
 
     ``success`` is true only when IPOPT converged *and* every constraint holds on independent

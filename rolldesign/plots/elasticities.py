@@ -1,6 +1,7 @@
-"""Local sensitivities as bars: for each metric, the parameters that move it most, as elasticities
-(% per %) with the derivative in engineering units (display unit of the metric per display unit of
-the parameter) written at each bar."""
+"""Local sensitivities as bars: for each metric, the parameters that move it most over their ranges
+(derivative x range width, docs/theory.md S1, in the metric's display unit), with the derivative in
+engineering units (display unit of the metric per display unit of the parameter) and the elasticity
+(% per %) written at each bar."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from matplotlib.ticker import MaxNLocator
 
+from ..model.registry import metric_info
 from .style import GRID, axis_label, figure, kmh
 
 if TYPE_CHECKING:
@@ -19,13 +21,13 @@ if TYPE_CHECKING:
 def sensitivity_figure(
     result: Sensitivity, metrics: Sequence[str] | None = None, top: int = 10, parameters: str = "design"
 ):
-    """Horizontal bars of the ``top`` largest elasticities of each metric (default: the first four), two
-    panels per row, ranked as `Sensitivity.ranked` (design parameters by default; ``parameters`` =
-    "vehicle" or "all" on request).
+    """Horizontal bars of the ``top`` largest effects over the range of each metric (default: the first
+    four), two panels per row, ranked as `Sensitivity.ranked` (design parameters by default;
+    ``parameters`` = "vehicle" or "all" on request).
 
-    Bar length: |elasticity|; blue: the metric grows with the parameter (derivative > 0), red: it
-    falls. Each bar carries its derivative in display units, which also shows the effect of a
-    parameter whose value is 0 (no elasticity).
+    Bar length: |effect over the parameter's range| in the metric's display unit; blue: the metric
+    grows with the parameter (derivative > 0), red: it falls. Each bar carries its derivative in
+    display units and its elasticity.
     """
     metrics = list(metrics or result.metrics[:4])
     columns = min(2, len(metrics))
@@ -36,17 +38,19 @@ def sensitivity_figure(
         ax.set_visible(False)
     for ax, metric in zip(axes.ravel(), metrics):
         ranked = result.ranked(metric, top, parameters)
-        sizes = np.array([abs(r[2]) if np.isfinite(r[2]) else 0.0 for r in ranked])
+        effects = [result.effect(metric, name) for name, _, _ in ranked]
+        sizes = np.array([abs(e) if np.isfinite(e) else 0.0 for e in effects])
         colors = ["C0" if derivative > 0 else "C3" for _, derivative, _ in ranked]
         ax.barh(range(len(ranked)), sizes, color=colors, height=0.7)
         ax.set_yticks(range(len(ranked)), [r[0] for r in ranked], fontsize=9)
         ax.invert_yaxis()
-        ax.set_xlim(0.0, 2.3 * max(float(sizes.max()) if sizes.size else 0.0, 1e-12))  # room for the text
+        ax.set_xlim(0.0, 2.6 * max(float(sizes.max()) if sizes.size else 0.0, 1e-12))  # room for the text
         ax.xaxis.set_major_locator(MaxNLocator(nbins=4))
-        for row, (name, _, _) in enumerate(ranked):
-            text = f" {result.display_derivative(metric, name)}"
+        for row, (name, _, elasticity) in enumerate(ranked):
+            shown = f"{elasticity:.3g}" if np.isfinite(elasticity) else "undefined"
+            text = f" {result.display_derivative(metric, name)}; elasticity {shown}"
             ax.text(sizes[row], row, text, va="center", ha="left", fontsize=8, color="0.2")
-        ax.set_xlabel(axis_label("|elasticity|", "% change of the metric per % of the parameter"), fontsize=9)
+        ax.set_xlabel(axis_label("|change over the parameter's range|", metric_info(metric).display or "-"), fontsize=9)
         ax.set_title(metric, fontsize=10)
         ax.grid(True, axis="x", **GRID)
         if not ranked:
@@ -54,8 +58,8 @@ def sensitivity_figure(
     g = result.lateral_acceleration / 9.80665
     which = {"design": "design parameters", "vehicle": "vehicle parameters", "all": "parameters"}[parameters]
     fig.suptitle(
-        f"Which {which} move each metric most, at {kmh(result.speed)}, {g:.2g} g "
-        "(blue: the metric grows with the parameter, red: it falls; text: the derivative)"
+        f"Which {which} move each metric most over their ranges, at {kmh(result.speed)}, a_y = {g:.2g} g\n"
+        "(bar: derivative x range; blue: the metric grows with the parameter, red: it falls)"
     )
     return fig
 
