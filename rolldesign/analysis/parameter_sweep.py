@@ -23,7 +23,7 @@ from ..model.registry import metric_info
 from ..output import write_csv
 from ..params import Design, Vehicle, car_field_info
 from ..progress import counter, progress_bar
-from ..report import display_value, format_number
+from ..report import display_value, format_number, format_table
 from ..rich_display import html_sections, html_table, optional
 from ..units import to_si
 
@@ -118,6 +118,39 @@ class Sweep:
         variables["roll_stable"] = (dims, self.roll_stable.copy(), {"long_name": "K_phi - m_S g h_s > 0"})
         attrs = {"speed": self.speed, "speed_units": "m/s", "lateral_acceleration": self.lateral_acceleration}
         return xr.Dataset(variables, coords=coords, attrs={**attrs, "lateral_acceleration_units": "m/s**2"})
+
+    def _where(self, index: tuple[int, ...]) -> str:
+        """The swept values at a grid index, in display units: ``"roll_steer_rear = 0.15 deg/deg"``."""
+        parts = []
+        for (name, values), i in zip(self.axes.items(), index):
+            info = car_field_info(name)
+            shown = format_number(display_value(values[i], info["unit"], info["display"]))
+            parts.append(f"{name} = {shown} {info['display']}".rstrip())
+        return ", ".join(parts)
+
+    def table(self) -> str:
+        """What `rolldesign sweep` prints: the grid, and per metric its least and largest value over
+        it and where (display units)."""
+        axes = []
+        for name, values in self.axes.items():
+            info = car_field_info(name)
+            low, high = (
+                format_number(display_value(x, info["unit"], info["display"])) for x in (values[0], values[-1])
+            )
+            axes.append(f"{name} {low} to {high} {info['display']} ({len(values)} points)".replace("  ", " "))
+        stable = f"{int(self.roll_stable.sum())} of {self.roll_stable.size} points roll-stable"
+        head = f"sweep at {point_label(self.speed, self.lateral_acceleration)}: {' x '.join(axes)}; {stable}"
+        rows = []
+        for name, values in self.metrics.items():
+            info = metric_info(name)
+            shown = display_value(np.asarray(values, dtype=float), info.unit, info.display)
+            if not np.isfinite(shown).any():
+                rows.append((name, "undefined", "", "undefined", "", info.display))
+                continue
+            low, high = (np.unravel_index(f(shown), shown.shape) for f in (np.nanargmin, np.nanargmax))
+            rows.append((name, format_number(shown[low]), self._where(low), format_number(shown[high]),
+                         self._where(high), info.display))  # fmt: skip
+        return head + "\n" + format_table(rows, ("metric", "least", "at", "largest", "at", "unit"))
 
     def to_csv(self, path) -> Path:
         """Write the sweep as CSV (atomically), one row per grid point in C order: the swept values, the

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import argparse
 
-from . import commands
+from . import commands, exploration
 
 
 class _Parser(argparse.ArgumentParser):
@@ -157,4 +157,6 @@ def build_parser() -> argparse.ArgumentParser:
     ty.add_argument("--out", metavar="DIR", help="write tyre.png (F_y against slip at each load) to DIR")
     ty.add_argument("--loads", nargs="+", type=_quantity, metavar="LOAD", help="N or '4 kN' (default: 0.5-1.5 FNOMIN)")
     ty.set_defaults(run=commands._cmd_tyre)
+
+    exploration.add_parsers(subcommands, debug, _quantity, _whole_number)
     return parser

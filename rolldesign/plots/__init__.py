@@ -10,7 +10,7 @@ the data, titles that say what is compared). Each function returns a matplotlib 
 - `front`: a Pareto front.
 """
 
-from .carpet import carpet_figure
+from .carpet import carpet_figure, sweep_figure
 from .elasticities import sensitivity_figure
 from .front import pareto_figure
 from .handling import handling_diagram_figure
@@ -28,4 +28,5 @@ __all__ = [
     "save_response_figures",
     "sensitivity_figure",
     "step_figure",
+    "sweep_figure",
 ]
