@@ -217,7 +217,7 @@ def exact_default_study(solves: int = 5) -> dict:
 def report(r: dict) -> str:
     return "\n".join(
         [
-            f"issue 17's NLP (the former default study, equivalent 2-DOF model), {r['solves']} re-solves: "
+            f"the benchmark NLP (the former default study, equivalent 2-DOF model), {r['solves']} re-solves: "
             "optimize() against a hand-written SLSQP peer",
             f"  rolldesign optimize(), median        {r['optimize_median_ms']:8.2f} ms   (goal <= 0.6 ms; "
             f"answered by {', '.join(r['solvers_used'])})",

@@ -58,21 +58,21 @@ def markdown(summary: dict) -> str:
     mps = lambda x: f"{x / 1e6:.1f} M/s"  # noqa: E731
     rows = [
         (
-            "issue 17's NLP (the former default study: 8 variables, equivalent 2-DOF model), full `optimize()`",
+            "the benchmark NLP (the former default study: 8 variables, equivalent 2-DOF model), full `optimize()`",
             f"{p['optimize_median_ms']:.2f} ms ({', '.join(p['solvers_used'])}; solver call "
             f"{p['solver_call_median_ms']:.2f} ms)",
             f"the same NLP in plain Python formulas + scipy SLSQP, finite differences: "
             f"{p['slsqp_peer_median_ms']:.1f} ms, so {p['speedup_over_peer']:.1f}× (goal ≤ 0.6 ms, ≥ 10×)",
         ),
         (
-            "the bundled default study (exact 3-DOF step response, since issue 13), `optimize()`",
+            "the bundled default study (exact 3-DOF step response), `optimize()`",
             f"{p['exact_default_optimize_median_ms']:.0f} ms a re-solve; the first "
             f"{p['exact_default_first_optimize_s']:.1f} s (symbolic build)",
             f"the exact Hessian of the step-response NLP ({p['exact_default_hessian_instructions'] / 1e6:.2f} "
             "million instructions; one graph per operating point) in CasADi's SX virtual machine",
         ),
         (
-            "issue 17's NLP with `jit=True` (compiled NLP functions)",
+            "the benchmark NLP with `jit=True` (compiled NLP functions)",
             f"{p['jit_optimize_median_ms']:.2f} ms",
             "builds once per process and study structure (~1 s here; a build expected to exceed a minute, "
             "e.g. the exact-model studies' ~200 s, is skipped with a note)",

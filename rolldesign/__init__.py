@@ -30,6 +30,7 @@ from .errors import (
 _LAZY = {
     **dict.fromkeys(("HandlingDiagram", "handling_diagram"), ".analysis.diagram"),
     "load": ".car.files",
+    "explore": ".explorer",
     "save": ".car.carfile",
     **dict.fromkeys(("Check", "check"), ".optimization.requirements"),
     "PointMass": ".car.payload",
@@ -53,6 +54,7 @@ if TYPE_CHECKING:
     from .car.carfile import save
     from .car.files import load
     from .car.payload import PointMass
+    from .explorer import explore
     from .model import FLAGS, METRICS, TYRE_METRICS, StateSpace, evaluate, state_space
     from .optimization import (
         Constraint,
@@ -163,6 +165,7 @@ __all__ = [
     "Vehicle",
     "check",
     "evaluate",
+    "explore",
     "frequency_response",
     "handling_diagram",
     "load",

@@ -188,6 +188,8 @@ def test_no_import_cycle_anywhere():
 FIGURE_METHODS = {
     ("analysis.diagram", "plots.handling"),  # HandlingDiagram.figure
     ("analysis.local_sensitivity", "plots.elasticities"),  # Sensitivity.figure
+    ("analysis.parameter_sweep", "plots.carpet"),  # Sweep.figure
+    ("optimization.pareto_front", "plots.front"),  # ParetoFront.figure
 }
 
 

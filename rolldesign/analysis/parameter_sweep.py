@@ -152,6 +152,13 @@ class Sweep:
                          self._where(high), info.display))  # fmt: skip
         return head + "\n" + format_table(rows, ("metric", "least", "at", "largest", "at", "unit"))
 
+    def figure(self, metrics: Sequence[str] | str | None = None):
+        """Lines over one swept quantity, a carpet over two (`rolldesign.plots.sweep_figure`), titled
+        with the operating point; ``metrics`` default: the first three."""
+        from ..plots.carpet import sweep_figure  # figures sit above the analyses
+
+        return sweep_figure(self, metrics or list(self.metrics)[:3])
+
     def to_csv(self, path) -> Path:
         """Write the sweep as CSV (atomically), one row per grid point in C order: the swept values, the
         operating point, every metric and ``roll_stable``, SI; the header names each column with its SI

@@ -85,6 +85,12 @@ class ParetoFront:
         caption = f"Pareto front: {len(rows)} points from the optimum of {first.metric} to that of {second.metric}"
         return html_table(header, rows, caption)
 
+    def figure(self):
+        """The front in display units, each point marked by whether it solved (`rolldesign.plots.pareto_figure`)."""
+        from ..plots.front import pareto_figure  # figures sit above the optimiser
+
+        return pareto_figure(self)
+
     def to_pandas(self):
         """One row per point of the front: both metrics, ``success`` and every variable (SI;
         ``attrs["units"]``). Needs pandas (the ``notebook`` extra)."""

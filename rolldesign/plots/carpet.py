@@ -11,7 +11,7 @@ from ..errors import InputError
 from ..model.registry import metric_info
 from ..params import car_field_info
 from ..report import display_value
-from .style import axis_label, figure, kmh, metric_label, metric_values
+from .style import axis_label, figure, fit_titles, kmh, metric_label, metric_values
 
 if TYPE_CHECKING:
     from ..analysis.parameter_sweep import Sweep
@@ -42,7 +42,7 @@ def carpet_figure(result: Sweep, metrics: Sequence[str] | str):
         ax.set_ylabel(axis_label(y_name, y_unit))
         ax.set_title(f"{metric_info(name).description}", fontsize=9)
     fig.suptitle(f"{', '.join(metrics)} over {x_name} and {y_name}\nat {_point(result)}")
-    return fig
+    return fit_titles(fig)
 
 
 def sweep_figure(result: Sweep, metrics: Sequence[str] | str):
@@ -72,7 +72,7 @@ def sweep_figure(result: Sweep, metrics: Sequence[str] | str):
         ax.set_ylabel(metric_label(name))
         ax.grid(True, alpha=0.3)
     fig.suptitle(f"Sweep of {x_name} at {_point(result)}")
-    return fig
+    return fit_titles(fig)
 
 
 def _point(result: Sweep) -> str:

@@ -14,7 +14,7 @@ from ..model.evaluation import evaluate
 from ..optimization.result import Result
 from ..output import save_figure
 from ..units import convert
-from .style import GRID, axis_label, figure, figure_legend, kmh
+from .style import GRID, axis_label, figure, figure_legend, fit_titles, kmh
 
 DEG = np.pi / 180
 
@@ -58,7 +58,7 @@ def handling_comparison_figure(result: Result):
     )
     ax.grid(True, **GRID)
     figure_legend(fig, ax)
-    return fig
+    return fit_titles(fig)
 
 
 def step_comparison_figure(result: Result, duration: float = 3.0):
@@ -81,7 +81,7 @@ def step_comparison_figure(result: Result, duration: float = 3.0):
         ax.grid(True, **GRID)
     figure_legend(fig, axes[0])
     fig.suptitle(f"Step steer at {kmh(speed)} (3-DOF): baseline vs {_cars(result)[1][0]}")
-    return fig
+    return fit_titles(fig)
 
 
 def yaw_gain_comparison_figure(result: Result, max_speed_kmh: float = 200.0):
@@ -107,7 +107,7 @@ def yaw_gain_comparison_figure(result: Result, max_speed_kmh: float = 200.0):
     ax.set_title(f"Steady yaw-rate gain over speed: baseline vs {_cars(result)[1][0]}")
     ax.grid(True, **GRID)
     figure_legend(fig, ax)
-    return fig
+    return fit_titles(fig)
 
 
 #: File name -> figure of `comparison_figures`.

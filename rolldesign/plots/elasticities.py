@@ -12,7 +12,7 @@ import numpy as np
 from matplotlib.ticker import MaxNLocator
 
 from ..model.registry import metric_info
-from .style import GRID, axis_label, figure, kmh
+from .style import GRID, axis_label, figure, fit_titles, kmh
 
 if TYPE_CHECKING:
     from ..analysis.local_sensitivity import Sensitivity
@@ -61,7 +61,7 @@ def sensitivity_figure(
         f"Which {which} move each metric most over their ranges, at {kmh(result.speed)}, a_y = {g:.2g} g\n"
         "(bar: derivative x range; blue: the metric grows with the parameter, red: it falls)"
     )
-    return fig
+    return fit_titles(fig)
 
 
 __all__ = ["sensitivity_figure"]

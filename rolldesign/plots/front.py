@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from ..optimization.messages import at_label
-from .style import GRID, figure, metric_label, metric_values, outside_legend
+from .style import GRID, figure, fit_titles, metric_label, metric_values, outside_legend
 
 if TYPE_CHECKING:
     from ..optimization.pareto_front import ParetoFront
@@ -30,7 +30,7 @@ def pareto_figure(front: ParetoFront):
     ax.grid(True, **GRID)
     outside_legend(ax)
     ax.set_title(f"Pareto front (epsilon-constraint): {first.metric} vs {second.metric}")
-    return fig
+    return fit_titles(fig)
 
 
 __all__ = ["pareto_figure"]

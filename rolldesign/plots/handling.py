@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..units import convert
-from .style import GRID, axis_label, outside_legend
+from .style import GRID, axis_label, fit_titles, outside_legend
 
 if TYPE_CHECKING:
     from ..analysis.diagram import HandlingDiagram
@@ -57,7 +57,7 @@ def handling_diagram_figure(diagram: HandlingDiagram):
     ax.set_title(f"Handling diagram at V = {speed:.4g} km/h: {label}{versus}")
     ax.grid(True, **GRID)
     outside_legend(ax)
-    return fig
+    return fit_titles(fig)
 
 
 __all__ = ["handling_diagram_figure"]

@@ -10,7 +10,7 @@ from ..optimization.result import Result
 from ..optimization.study import OperatingPoint, Study
 from ..optimization.variables import variable_units
 from ..report import display_value, format_number
-from .style import GRID, figure, figure_legend
+from .style import GRID, figure, figure_legend, fit_titles
 
 
 def _found(result: Result) -> str:
@@ -35,6 +35,7 @@ def _requirement_rows(result: Result) -> list[tuple[str, float, float, str]]:
         at = OperatingPoint(t.speed, t.lateral_acceleration).label()
         label = f"target {t.metric} = {_shown(t.metric, t.requested)} {metric_info(t.metric).display}".rstrip()
         label += f" at {at}" if at else ""
+        label += f" [case {t.case}]" if t.case else ""
         values = f"{_shown(t.metric, t.baseline)} -> {_shown(t.metric, t.achieved)} {metric_info(t.metric).display}"
         rows.append((label, (t.baseline - t.requested) / scale, (t.achieved - t.requested) / scale, values))
     for c in result.constraints:
@@ -56,6 +57,7 @@ def _requirement_rows(result: Result) -> list[tuple[str, float, float, str]]:
             label = f"{c.metric} <= {_shown(c.metric, c.max)}"
         at = OperatingPoint(c.speed, c.lateral_acceleration).label()
         label = f"{label} {info.display}".rstrip() + (f" at {at}" if at else "")
+        label += f" [case {c.case}]" if c.case else ""
         values = f"{_shown(c.metric, c.baseline)} -> {_shown(c.metric, c.value)} {info.display}"
         rows.append((label, excess(c.baseline), excess(c.value), values))
     return rows
@@ -100,7 +102,7 @@ def design_change_figure(study: Study, result: Result):
     right.grid(True, axis="x", **GRID)
     figure_legend(fig, left)
     fig.suptitle(f"{study.name}: {'solved' if result.success else 'NOT solved (' + result.status + ')'}")
-    return fig
+    return fit_titles(fig)
 
 
 __all__ = ["design_change_figure"]

@@ -56,6 +56,36 @@ def figure_legend(fig, ax, **kwargs) -> None:
         fig.legend(handles, labels, loc="outside lower center", ncols=min(len(labels), 3), fontsize="small", **kwargs)
 
 
+def fit_titles(fig):
+    """Wrap every title of ``fig`` (its suptitle, each axes' titles) whose extent leaves the figure, at
+    word boundaries, until it lies inside; lines broken on purpose stay broken. Returns ``fig``."""
+    import textwrap
+
+    fig.draw_without_rendering()  # the layout places the titles
+    renderer = fig._get_renderer()  # (also for a Figure made without pyplot)
+    texts = [fig._suptitle] + [t for ax in fig.axes for t in (ax.title, ax._left_title, ax._right_title)]
+    for text in texts:
+        if text is None or not text.get_visible() or not text.get_text():
+            continue
+        lines = text.get_text().split("\n")
+        width = max(len(line) for line in lines)
+        while width > 12 and not _inside(text.get_window_extent(renderer), fig.bbox):
+            width = int(width * 0.85)
+            text.set_text("\n".join(textwrap.fill(line, width) for line in lines))
+    return fig
+
+
+def _inside(box, frame) -> bool:
+    return (
+        box.x0 >= frame.x0 - 0.5 and box.x1 <= frame.x1 + 0.5 and box.y0 >= frame.y0 - 0.5 and box.y1 <= frame.y1 + 0.5
+    )
+
+
+def release(fig) -> None:
+    """Forget a figure that has been shown (pyplot keeps every figure it made until it is closed)."""
+    plt.close(fig)
+
+
 def kmh(speed: float) -> str:
     """A speed [m/s] as shown in titles: ``"100 km/h"``."""
     return f"{speed * 3.6:.0f} km/h"

@@ -15,7 +15,7 @@ from ..analysis import transient
 from ..errors import TransientError
 from ..output import save_figure
 from ..params import Design, Vehicle
-from .style import GRID, axis_label, figure, figure_legend, kmh, outside_legend, plain_log_ticks
+from .style import GRID, axis_label, figure, figure_legend, fit_titles, kmh, outside_legend, plain_log_ticks
 
 G = 9.80665
 DEG = math.pi / 180
@@ -52,7 +52,7 @@ def step_figure(vehicle: Vehicle, design: Design, speed: float, duration: float 
         f"Step steer (per deg road-wheel angle) at {_operating_point(speed, lateral_acceleration)}: "
         "3-DOF vs equivalent 2-DOF"
     )
-    return fig
+    return fit_titles(fig)
 
 
 def bode_figure(vehicle: Vehicle, design: Design, speed: float, lateral_acceleration: float = 0.0):
@@ -83,7 +83,7 @@ def bode_figure(vehicle: Vehicle, design: Design, speed: float, lateral_accelera
     fig.suptitle(
         f"Frequency response per steer at {_operating_point(speed, lateral_acceleration)}: 3-DOF vs equivalent 2-DOF"
     )
-    return fig
+    return fit_titles(fig)
 
 
 def _speeds(max_speed_kmh: float) -> np.ndarray:
@@ -102,16 +102,33 @@ def modes_over_speed(vehicle: Vehicle, design: Design, max_speed_kmh: float = 20
     return found, skipped
 
 
+#: Damping ratios drawn as rays from the origin in the root locus.
+DAMPING_RAYS = (0.3, 0.5, 0.7)
+
+
+def locus_window(poles: np.ndarray) -> float:
+    """How far left the root locus shows [1/s]: the dominant poles (eq. R1 of docs/exploration.md),
+    i.e. 1.5 x the largest of |Re| of the complex poles and |Im| of all poles (at least 1 1/s); the
+    fast real poles of low speeds lie further left and are only counted in an annotation."""
+    poles = np.asarray(poles, dtype=complex).ravel()
+    poles = poles[np.isfinite(poles)]
+    complex_ = poles[np.abs(poles.imag) > 1e-9]
+    reach = max([*np.abs(complex_.real), *np.abs(poles.imag), 1.0 / 1.5])
+    return 1.5 * float(reach)
+
+
 def root_locus_figure(vehicle: Vehicle, design: Design, max_speed_kmh: float = 200.0, over_speed=None):
-    """Eigenvalues over speed 5 km/h to ``max_speed_kmh``: 3-DOF yaw and roll modes and the 2-DOF roots.
+    """Eigenvalues over speed 5 km/h to ``max_speed_kmh`` at a_y = 0: 3-DOF yaw and roll modes and the
+    2-DOF roots, zoomed on the dominant poles (`locus_window`); rays of constant damping ratio.
 
     ``over_speed``: the `modes_over_speed` result, if already computed.
     """
     m, skipped = over_speed or modes_over_speed(vehicle, design, max_speed_kmh)
     locus = transient.locus_of(vehicle, design, m)
     speeds = locus.speeds
-    fig, ax = figure(size=(8.4, 6))
+    fig, ax = figure(size=(8.4, 5.6))
     speeds_kmh = speeds * 3.6
+    left = -locus_window(np.concatenate([locus.yaw.ravel(), locus.roll.ravel(), locus.two_dof.ravel()]))
     for data, label, marker in ((locus.yaw, "3-DOF yaw", "o"), (locus.roll, "3-DOF roll", "s")):
         sc = ax.scatter(
             data.real.ravel(),
@@ -120,6 +137,8 @@ def root_locus_figure(vehicle: Vehicle, design: Design, max_speed_kmh: float = 2
             s=12,
             marker=marker,
             cmap="viridis",
+            vmin=speeds_kmh.min(),
+            vmax=speeds_kmh.max(),
             label=label,
         )
     ax.scatter(
@@ -131,18 +150,37 @@ def root_locus_figure(vehicle: Vehicle, design: Design, max_speed_kmh: float = 2
         linewidths=0.6,
         label="equivalent 2-DOF",
     )
-    fig.colorbar(sc, ax=ax, label=axis_label("speed", "km/h"))
+    fig.colorbar(sc, ax=ax, label=axis_label("speed", "km/h"), pad=0.02)
+    top = max(float(np.nanmax(np.abs(np.concatenate([locus.yaw, locus.roll, locus.two_dof]).imag))), 1.0) * 1.15
+    for zeta in DAMPING_RAYS:
+        reach = min(-left / zeta, top / math.sqrt(1 - zeta**2))
+        x, y = -zeta * reach, math.sqrt(1 - zeta**2) * reach
+        ax.plot([0, x], [0, y], color="0.75", lw=0.7, zorder=0)
+        ax.plot([0, x], [0, -y], color="0.75", lw=0.7, zorder=0)
+        ax.annotate(f"ζ = {zeta}", (0.8 * x, 0.8 * y), fontsize=7, color="0.45", ha="right", va="bottom")
     ax.axvline(0.0, color="k", lw=0.8)
+    ax.set_xlim(left, -0.08 * left)
+    ax.set_ylim(-top, top)
+    beyond = [(z, V) for data in (locus.yaw, locus.roll) for z, V in zip(data, speeds_kmh) for z in z if z.real < left]
+    if beyond:
+        fastest = min(beyond, key=lambda zv: zv[0].real)
+        ax.annotate(
+            f"◀ {len(beyond)} fast real 3-DOF poles further left (low speeds, to {fastest[0].real:.0f} 1/s at "
+            f"{fastest[1]:.0f} km/h)",
+            (0.01, 0.02),
+            xycoords="axes fraction",
+            fontsize=8,
+            color="0.3",
+        )
     ax.set_xlabel(axis_label("real part", "1/s"))
     ax.set_ylabel(axis_label("imaginary part", "rad/s"))
-    ax.set_aspect("equal", adjustable="datalim")  # one unit on both axes: damping angles are true
-    title = f"Root locus, 5-{max_speed_kmh:.0f} km/h: 3-DOF modes vs equivalent 2-DOF"
+    title = f"Root locus at a_y = 0, 5-{max_speed_kmh:.0f} km/h: 3-DOF modes vs equivalent 2-DOF"
     if skipped:
         title += f" ({len(skipped)} speeds without converged modes left out)"
     ax.set_title(title, fontsize=10)
     ax.grid(True, **GRID)
     outside_legend(ax)
-    return fig
+    return fit_titles(fig)
 
 
 def modes_over_speed_figure(vehicle: Vehicle, design: Design, max_speed_kmh: float = 200.0, over_speed=None):
@@ -167,15 +205,15 @@ def modes_over_speed_figure(vehicle: Vehicle, design: Design, max_speed_kmh: flo
     for ax in (top, bottom):
         ax.grid(True, **GRID)
     figure_legend(fig, top)
-    fig.suptitle("Modes over speed: 3-DOF vs equivalent 2-DOF")
-    return fig
+    fig.suptitle("Modes over speed at a_y = 0 (straight running): 3-DOF vs equivalent 2-DOF")
+    return fit_titles(fig)
 
 
 def save_response_figures(
     vehicle: Vehicle, design: Design, speed: float, out: Path, lateral_acceleration: float = 0.0
 ) -> list[Path]:
     """Write step.png, bode.png (at ``speed`` and ``lateral_acceleration``), root_locus.png and
-    modes_over_speed.png (a_y = 0) into ``out``; return the paths."""
+    modes_over_speed.png (over speed, at a_y = 0: their titles say so) into ``out``; return the paths."""
     over_speed = modes_over_speed(vehicle, design)  # computed once for both figures
     figures = {
         "step.png": step_figure(vehicle, design, speed, lateral_acceleration=lateral_acceleration),
