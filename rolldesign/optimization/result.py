@@ -185,7 +185,7 @@ class Result(ResultDisplay):
             return {}
         return {
             name: (getattr(self.baseline, name), getattr(self.design, name))
-            for name in self.suspension.design_fields(self.vehicle)
+            for name in self.suspension.design_fields(self.vehicle, design=self.design)
         }
 
     def metric_at(self, metric: str, point: OperatingPoint) -> float:
