@@ -32,6 +32,7 @@ _LAZY = {
     "load": ".car.files",
     "read_test": ".car.test_files",
     **dict.fromkeys(("Calibration", "calibrate"), ".calibration"),
+    "explore": ".explorer",
     "save": ".car.carfile",
     **dict.fromkeys(("Check", "check"), ".optimization.requirements"),
     "PointMass": ".car.payload",
@@ -57,6 +58,7 @@ if TYPE_CHECKING:
     from .car.files import load
     from .car.payload import PointMass
     from .car.test_files import read_test
+    from .explorer import explore
     from .model import FLAGS, METRICS, TYRE_METRICS, StateSpace, evaluate, state_space
     from .optimization import (
         Constraint,
@@ -169,6 +171,7 @@ __all__ = [
     "calibrate",
     "check",
     "evaluate",
+    "explore",
     "frequency_response",
     "handling_diagram",
     "load",

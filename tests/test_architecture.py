@@ -189,6 +189,8 @@ FIGURE_METHODS = {
     ("analysis.diagram", "plots.handling"),  # HandlingDiagram.figure
     ("analysis.local_sensitivity", "plots.elasticities"),  # Sensitivity.figure
     ("calibration.result", "plots.calibration"),  # Calibration.figures
+    ("analysis.parameter_sweep", "plots.carpet"),  # Sweep.figure
+    ("optimization.pareto_front", "plots.front"),  # ParetoFront.figure
 }
 
 

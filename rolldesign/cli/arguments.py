@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import argparse
 
-from . import commands
+from . import commands, exploration
 
 
 class _Parser(argparse.ArgumentParser):
@@ -171,4 +171,5 @@ def build_parser() -> argparse.ArgumentParser:
     ca.add_argument("--out", metavar="DIR", help="write car.toml, calibration.json and the overlay figures to DIR")
     ca.add_argument("--json", action="store_true", help="print calibration.json instead of the report")
     ca.set_defaults(run=commands._cmd_calibrate)
+    exploration.add_parsers(subcommands, debug, _quantity, _whole_number)
     return parser
