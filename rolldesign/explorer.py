@@ -19,7 +19,7 @@ from .errors import InputError
 from .model.guards import operating_point
 from .params import Design, Vehicle, car_field_info
 from .report import display_factor, format_number
-from .rich_display import html_sections, html_table, optional
+from .rich_display import html_table, optional
 
 #: What the metrics table shows (with a study: these and the study's metrics).
 METRICS = (
@@ -164,10 +164,7 @@ class Explorer:
         self.table.value = html_table(("metric", "value", "unit"), rows, f"Metrics at {point}")
         self.check = rd.check(self.study.replace(vehicle=vehicle), design) if self.study is not None else None
         if self.check is not None:
-            rows = [_requirement_row(r) for r in self.check.rows]
-            verdict = "all pass" if self.check.passed else f"{len(self.check.failures)} FAIL"
-            header = ("requirement", "at", "case", "value", "asked", "", "unit")
-            self.requirements.value = html_sections(html_table(header, rows, f"{self.study.name}: {verdict}"))
+            self.requirements.value = self.check._repr_html_()
         if figures or (figures is None and self.figure_names):
             self._schedule()
 
@@ -244,28 +241,6 @@ def _metric_row(name: str, value: float) -> tuple[str, str, str]:
 
     info = metric_info(name)
     return name, format_number(value * display_factor(info.unit, info.display)), info.display
-
-
-def _requirement_row(r) -> tuple[str, ...]:
-    from .model.registry import metric_info
-
-    info = metric_info(r.metric)
-    k = display_factor(info.unit, info.display)
-    shown = lambda x: "-" if x is None else format_number(x * k)  # noqa: E731
-    if r.kind == "target":
-        asked = f"{shown(r.requested)} ± {shown(r.tolerance)}"
-    else:
-        asked = " ".join(p for p in (f">= {shown(r.min)}" if r.min is not None else "",
-                                     f"<= {shown(r.max)}" if r.max is not None else "") if p)  # fmt: skip
-    at = ", ".join(
-        p
-        for p in (
-            f"{r.speed * 3.6:.4g} km/h" if r.speed is not None else "",
-            f"{r.lateral_acceleration / 9.80665:.3g} g" if r.lateral_acceleration is not None else "",
-        )
-        if p
-    )
-    return (r.metric, at, r.case or "", shown(r.achieved), asked, "pass" if r.passed else "FAIL", info.display)
 
 
 def explore(

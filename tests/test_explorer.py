@@ -68,7 +68,7 @@ def test_moving_a_study_s_sliders_shows_evaluate_s_metrics_and_check_s_rows(tmp_
     for name, value, _ in rows:
         assert float(value) == pytest.approx(_displayed(name, expected[name]), rel=6e-4), name
     check = rd.check(study, design)
-    verdicts = [row[5] for row in _rows(shown["requirements"])]
+    verdicts = [next(c for c in row if c in ("pass", "FAIL")) for row in _rows(shown["requirements"])]
     assert verdicts == ["pass" if r.passed else "FAIL" for r in check.rows]
     assert "FAIL" in verdicts and "pass" in verdicts  # the rows do turn
     status = _printed(outputs[3])["status"]

@@ -18,6 +18,7 @@ from rolldesign.plots import (
     step_figure,
     sweep_figure,
 )
+from rolldesign.plots.comparison import handling_comparison_figure, step_comparison_figure, yaw_gain_comparison_figure
 from rolldesign.plots.transient import locus_window, modes_over_speed
 
 
@@ -65,7 +66,10 @@ def test_every_title_of_the_analysis_figures_lies_inside_its_figure(sedan):
     tyred = rd.load(SEDAN_TYRES)
     assert "100 km/h" in _assert_titles_inside(rd.handling_diagram(*tyred, "100 km/h").figure())[0]
     study = rd.load_study(DEFAULT_STUDY)
-    _assert_titles_inside(design_change_figure(study, rd.optimize(study)))
+    result = rd.optimize(study)
+    _assert_titles_inside(design_change_figure(study, result))
+    for make in (handling_comparison_figure, step_comparison_figure, yaw_gain_comparison_figure):
+        _assert_titles_inside(make(result))
 
 
 def test_root_locus_zooms_on_the_dominant_poles_and_counts_the_ones_it_leaves_out(sedan):
@@ -105,3 +109,21 @@ def test_a_multi_case_design_change_names_the_case_of_every_requirement():
     for case in cases:
         assert any(f"[case {case}]" in r for r in rows)
     _assert_titles_inside(fig)
+    for make in (handling_comparison_figure, step_comparison_figure, yaw_gain_comparison_figure):
+        assert "load cases driver, laden" in " ".join(_assert_titles_inside(make(result)))
+
+
+def test_the_pareto_figure_title_lies_inside_it(sedan):
+    study = rd.Study(
+        *sedan,
+        (rd.Variable("roll_stiffness_split", 0.45, 0.75), rd.Variable("roll_steer_rear", -0.2, 0.2)),
+        constraints=(rd.Constraint("roll_gradient", max="5 deg/g"),),
+    )
+    front = rd.pareto(
+        study,
+        rd.Objective(metric="understeer_gradient", sense="maximize"),
+        rd.Objective(metric="yaw_damping_ratio", sense="maximize", speed="100 km/h"),
+        points=3,
+        progress=False,
+    )
+    assert "understeer_gradient vs yaw_damping_ratio" in _assert_titles_inside(front.figure())[0]

@@ -109,6 +109,8 @@ def test_sensitivity_ranks_by_the_effect_over_the_range_and_keeps_the_elasticity
     ends = [rd.evaluate(vehicle, design.replace(roll_steer_rear=x), "100 km/h") for x in (-0.5, 0.5)]
     exact = (ends[1]["understeer_gradient"] - ends[0]["understeer_gradient"]) * DEG_PER_G
     assert s.effect("understeer_gradient", "design.roll_steer_rear") == pytest.approx(exact, rel=1e-9)
+    si = s.to_dict()["understeer_gradient"]["design.roll_steer_rear"]["effect"]
+    assert si == pytest.approx(exact / DEG_PER_G, rel=1e-9)  # SI in the JSON
     narrow = rd.sensitivity(vehicle, design, "100 km/h", ["understeer_gradient"], ranges={"roll_steer_rear": [0, 0.1]})
     assert narrow.effect("understeer_gradient", "design.roll_steer_rear") == pytest.approx(exact / 10, rel=1e-9)
     assert narrow.ranked("understeer_gradient")[0][0] != "design.roll_steer_rear"
@@ -175,3 +177,14 @@ def test_a_missing_notebook_package_is_one_line_naming_the_extra(sedan, monkeypa
         match=r"^Metrics.to_pandas needs pandas, which is not installed: pip install 'rolldesign\[notebook\]'$",
     ):
         rd.evaluate(*sedan, 20.0).to_pandas()
+
+
+def test_a_check_shows_its_rows_as_a_table_and_a_data_frame():
+    from conftest import STUDIES
+
+    check = rd.check(STUDIES / "laden_and_driver.toml")
+    html, frame = check._repr_html_(), check.to_pandas()
+    assert len(frame) == len(check.rows) and set(frame["case"]) == {"driver", "laden"}
+    assert list(frame["passed"]) == [r.passed for r in check.rows]
+    assert html.count('<td style="color:#1a7f37;font-weight:600">pass</td>') == sum(r.passed for r in check.rows)
+    assert repr(check).startswith(f"<Check of {check.study}: ") and "\n" not in repr(check)

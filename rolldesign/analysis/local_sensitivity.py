@@ -194,14 +194,13 @@ class Sensitivity:
         return frame
 
     def to_dict(self) -> dict:
-        """{metric: {parameter: {"derivative": ..., "elasticity": ...}}} (SI, JSON-safe)."""
-        e = self.elasticities
+        """{metric: {parameter: {"derivative", "elasticity", "effect"}}} (SI, JSON-safe; "effect": the
+        derivative times the parameter's range width, eq. S1, None where no range is known)."""
+        e, f = self.elasticities, self.effects
+        safe = lambda x: float(x) if np.isfinite(x) else None  # noqa: E731
         return {
             m: {
-                p: {
-                    "derivative": float(self.derivatives[i, j]),
-                    "elasticity": float(e[i, j]) if np.isfinite(e[i, j]) else None,
-                }
+                p: {"derivative": float(self.derivatives[i, j]), "elasticity": safe(e[i, j]), "effect": safe(f[i, j])}
                 for j, p in enumerate(self.parameters)
             }
             for i, m in enumerate(self.metrics)

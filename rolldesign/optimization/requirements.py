@@ -19,6 +19,7 @@ from ..errors import InputError, RolldesignError, one_line
 from ..model.registry import metric_info
 from ..params import Design, Vehicle
 from ..report import display_value, format_number, format_table, json_safe
+from ..rich_display import html_table, optional
 from .case_reads import case_of, expanded
 from .encoding import scale_of
 from .feasibility import CONSTRAINT_TOLERANCE
@@ -71,7 +72,7 @@ def _display(metric: str, value: float) -> float:
     return display_value(value, info.unit, info.display)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Check:
     """The outcome of `check`: one `Requirement` row per (requirement, load case)."""
 
@@ -95,8 +96,8 @@ class Check:
             "requirements": [row.to_dict() for row in self.rows],
         }
 
-    def table(self) -> str:
-        """A readable pass/fail table in display units, headed by the verdict."""
+    def _cells(self) -> tuple[tuple[str, ...], list[tuple[str, ...]]]:
+        """The header and rows of `table` and `_repr_html_` (display units)."""
         cases = any(row.case for row in self.rows)
         rows = [
             (
@@ -114,9 +115,30 @@ class Check:
             for row in self.rows
         ]
         header = ("", "metric", *(("case",) if cases else ()), "at", "required", "achieved", "margin", "", "unit", "")
+        return header, rows
+
+    @property
+    def verdict(self) -> str:
         failed = len(self.failures)
-        verdict = "PASSED: every requirement holds" if not failed else f"FAILED: {failed} of {len(self.rows)} fail"
-        return f"{self.study}: {verdict}\n{format_table(rows, header)}"
+        return "PASSED: every requirement holds" if not failed else f"FAILED: {failed} of {len(self.rows)} fail"
+
+    def table(self) -> str:
+        """A readable pass/fail table in display units, headed by the verdict."""
+        header, rows = self._cells()
+        return f"{self.study}: {self.verdict}\n{format_table(rows, header)}"
+
+    def __repr__(self) -> str:
+        return f"<Check of {self.study}: {self.verdict}; .table() or .to_pandas() for the rows>"
+
+    def _repr_html_(self) -> str:
+        header, rows = self._cells()
+        return html_table(header, rows, f"{self.study}: {self.verdict}")
+
+    def to_pandas(self):
+        """One row per requirement and load case (the fields of `Requirement`, SI). Needs pandas (the
+        ``notebook`` extra)."""
+        pd = optional("pandas", "Check.to_pandas")
+        return pd.DataFrame([asdict(row) for row in self.rows])
 
 
 def _value(study: Study, vehicle: Vehicle, design: Design, item: Target | Constraint) -> tuple[float, str]:

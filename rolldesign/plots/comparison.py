@@ -27,6 +27,13 @@ def _cars(result: Result) -> tuple[tuple[str, object, object, str], ...]:
     )
 
 
+def _cases_note(result: Result) -> str:
+    """What a comparison of a multi-case study shows: the study's car, not each load case."""
+    if not result.cases:
+        return ""
+    return f" (the study's car; its load cases {', '.join(name for name, _ in result.cases)}: design_change.png)"
+
+
 def handling_comparison_figure(result: Result):
     """delta - l/R [deg] against a_y [g], baseline vs the design found, at the study's speed."""
     speed = result.metrics_point.speed
@@ -54,7 +61,9 @@ def handling_comparison_figure(result: Result):
     ax.set_xlabel(axis_label("lateral acceleration $a_y$", "g"))
     ax.set_ylabel(axis_label(r"steer beyond Ackermann $\delta - l/R$", "deg"))
     ax.set_title(
-        f"Handling diagram at {kmh(speed)}: baseline vs {_cars(result)[1][0]}" + (" (dotted: limits)" if limits else "")
+        f"Handling diagram at {kmh(speed)}: baseline vs {_cars(result)[1][0]}"
+        + (" (dotted: limits)" if limits else "")
+        + _cases_note(result)
     )
     ax.grid(True, **GRID)
     figure_legend(fig, ax)
@@ -80,7 +89,7 @@ def step_comparison_figure(result: Result, duration: float = 3.0):
     for ax in axes:
         ax.grid(True, **GRID)
     figure_legend(fig, axes[0])
-    fig.suptitle(f"Step steer at {kmh(speed)} (3-DOF): baseline vs {_cars(result)[1][0]}")
+    fig.suptitle(f"Step steer at {kmh(speed)}, a_y = 0 (3-DOF): baseline vs {_cars(result)[1][0]}{_cases_note(result)}")
     return fit_titles(fig)
 
 
@@ -104,7 +113,7 @@ def yaw_gain_comparison_figure(result: Result, max_speed_kmh: float = 200.0):
     )
     ax.set_xlabel(axis_label("speed", "km/h"))
     ax.set_ylabel(axis_label(r"yaw-rate gain $r/\delta$", "1/s"))
-    ax.set_title(f"Steady yaw-rate gain over speed: baseline vs {_cars(result)[1][0]}")
+    ax.set_title(f"Steady yaw-rate gain over speed at a_y = 0: baseline vs {_cars(result)[1][0]}{_cases_note(result)}")
     ax.grid(True, **GRID)
     figure_legend(fig, ax)
     return fit_titles(fig)
