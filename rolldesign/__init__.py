@@ -30,6 +30,8 @@ from .errors import (
 _LAZY = {
     **dict.fromkeys(("HandlingDiagram", "handling_diagram"), ".analysis.diagram"),
     "load": ".car.files",
+    "read_test": ".car.test_files",
+    **dict.fromkeys(("Calibration", "calibrate"), ".calibration"),
     "explore": ".explorer",
     "save": ".car.carfile",
     **dict.fromkeys(("Check", "check"), ".optimization.requirements"),
@@ -51,9 +53,11 @@ if TYPE_CHECKING:
     from .analysis.local_sensitivity import Sensitivity, sensitivity
     from .analysis.parameter_sweep import Sweep, sweep
     from .analysis.transient import frequency_response, modes, step_response, transient_metrics
+    from .calibration import Calibration, calibrate
     from .car.carfile import save
     from .car.files import load
     from .car.payload import PointMass
+    from .car.test_files import read_test
     from .explorer import explore
     from .model import FLAGS, METRICS, TYRE_METRICS, StateSpace, evaluate, state_space
     from .optimization import (
@@ -136,6 +140,7 @@ __version__ = "0.1.0"
 __all__ = [
     "FLAGS",
     "METRICS",
+    "Calibration",
     "TYRE_METRICS",
     "Check",
     "Constraint",
@@ -163,6 +168,7 @@ __all__ = [
     "TyreModel",
     "Variable",
     "Vehicle",
+    "calibrate",
     "check",
     "evaluate",
     "explore",
@@ -175,6 +181,7 @@ __all__ = [
     "optimize_many",
     "save",
     "pareto",
+    "read_test",
     "sensitivity",
     "state_space",
     "step_response",
