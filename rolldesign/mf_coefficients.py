@@ -14,8 +14,11 @@ from types import MappingProxyType
 
 from .errors import InputError
 
-#: FITTYP -> version label.
-VERSIONS = {6: "5.2", 21: "5.2", 61: "6.1", 62: "6.2"}
+#: FITTYP -> version label (docs/tyres.md, "Dialects"). MF-Tyre 5.0/5.1 (FITTYP 5) has the pure-slip
+#: lateral force of MF 5.2; 52 is the FITTYP MF-Tyre/MF-Swift 6.x write for MF 5.2.
+VERSIONS = {5: "5.0", 6: "5.2", 21: "5.2", 52: "5.2", 61: "6.1", 62: "6.2"}
+#: Version label -> the equation family that evaluates it.
+FAMILIES = {"5.0": "5.2", "5.2": "5.2", "6.1": "6.1", "6.2": "6.1"}
 
 #: Scaling factors of the pure-slip lateral force per equation family; each defaults to 1.
 SCALING_52 = ("LFZO", "LCY", "LMUY", "LEY", "LKY", "LHY", "LVY", "LGAY")
@@ -33,14 +36,20 @@ LATERAL_61 = (
 )
 
 
+#: The coefficients without which the force does not exist (an omitted one is refused, naming it);
+#: every other lateral coefficient an omitted one reads as 0 and a scaling factor as 1 (the MF convention).
+REQUIRED_52 = ("PCY1", "PDY1", "PKY1", "PKY2")
+REQUIRED_61 = (*REQUIRED_52, "PKY4")
+
+
 def parameter_names(version: str) -> tuple[str, ...]:
     """The parameter vector of one tyre of a version, in model order: FNOMIN, SIDE (+1 left, -1 right),
     DPI (MF 6.x: (INFLPRES - NOMPRES) / NOMPRES), then the scaling factors and lateral coefficients."""
-    if version == "5.2":
+    if FAMILIES.get(version) == "5.2":
         return ("FNOMIN", "SIDE", *SCALING_52, *LATERAL_52)
-    if version in ("6.1", "6.2"):
+    if FAMILIES.get(version) == "6.1":
         return ("FNOMIN", "SIDE", "DPI", *SCALING_61, *LATERAL_61)
-    raise InputError(f"Magic Formula version {version!r}: expected one of 5.2, 6.1, 6.2")
+    raise InputError(f"Magic Formula version {version!r}: expected one of 5.0, 5.2, 6.1, 6.2")
 
 
 @dataclass(frozen=True, eq=False)
@@ -52,15 +61,29 @@ class MagicFormulaCoefficients:
     source
         The file it was read from (for messages).
     fittyp
-        ``[MODEL] FITTYP`` (6, 21, 61, 62).
+        ``[MODEL] FITTYP`` (5, 6, 21, 52, 61, 62), or the one its ``PROPERTY_FILE_FORMAT`` implies.
     coefficients
         Parameter name -> value for every name of `parameter_names` of the version: FNOMIN [N],
-        SIDE [-], DPI [-] (MF 6.x), the scaling factors and the lateral coefficients [-].
+        SIDE [-], DPI [-] (MF 6.x), the scaling factors and the lateral coefficients [-], in
+        TYDEX/ISO signs (a file in another axis system is mapped on reading, docs/tyres.md (MF.0a)).
+    dialect
+        How the version was told (``"FITTYP = 61"``, ``"PROPERTY_FILE_FORMAT = 'PAC2002'"``); for people.
+    side, axis_system
+        ``TYRESIDE`` as the file wrote it and the axis system it was read in (for people).
+    defaulted
+        The coefficients the file omits, read as 0 (scaling factors as 1).
+    notes
+        What else the reader did to the file's numbers (one sentence each; for people).
     """
 
     source: str
     fittyp: int
     coefficients: Mapping[str, float] = field(repr=False)
+    dialect: str = field(default="", repr=False, compare=False)
+    side: str = field(default="LEFT", repr=False, compare=False)
+    axis_system: str = field(default="ISO", repr=False, compare=False)
+    defaulted: tuple[str, ...] = field(default=(), repr=False, compare=False)
+    notes: tuple[str, ...] = field(default=(), repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if self.fittyp not in VERSIONS:
@@ -80,13 +103,13 @@ class MagicFormulaCoefficients:
         c = self.coefficients
         checks = (
             ("FNOMIN", c["FNOMIN"], c["FNOMIN"] > 0, "expected a nominal load > 0 N"),
-            ("LFZO", c["LFZO"], c["LFZO"] > 0, "expected a scaling factor > 0"),
             ("SIDE", c["SIDE"], c["SIDE"] in (-1.0, 1.0), "expected +1 (left) or -1 (right)"),
+            *((name, c[name], c[name] > 0, "expected a scaling factor > 0") for name in ("LFZO", "LCY", "LMUY", "LKY")),
             (
                 "PCY1 * LCY",
                 c["PCY1"] * c["LCY"],
-                1 < c["PCY1"] * c["LCY"] < 2,
-                "expected 1 < C_y < 2 (a lateral force curve with a peak)",
+                0 < c["PCY1"] * c["LCY"] < 2,
+                "expected 0 < C_y < 2 (C_y >= 2 reverses the force at large slip)",
             ),
             ("PDY1 * LMUY", c["PDY1"] * c["LMUY"], c["PDY1"] * c["LMUY"] > 0, "expected a friction coefficient > 0"),
             (
@@ -100,7 +123,7 @@ class MagicFormulaCoefficients:
         for name, value, ok, expected in checks:
             if not ok:
                 raise InputError(f"{self.source}: {name} = {value:g}: {expected}")
-        if self.version != "5.2" and not c["DPI"] > -1:
+        if self.family == "6.1" and not c["DPI"] > -1:
             raise InputError(f"{self.source}: INFLPRES / NOMPRES - 1 = {c['DPI']:g}: expected a pressure > 0")
 
     def _key(self) -> tuple:
@@ -113,17 +136,28 @@ class MagicFormulaCoefficients:
         return hash(self._key())
 
     def __reduce__(self):  # picklable (worker processes of a multi-start): the mapping as a dict
-        return type(self), (self.source, self.fittyp, dict(self.coefficients))
+        described = (self.dialect, self.side, self.axis_system, self.defaulted, self.notes)
+        return type(self), (self.source, self.fittyp, dict(self.coefficients), *described)
 
     @property
     def version(self) -> str:
-        """``"5.2"`` (MF 5.2 / PAC2002), ``"6.1"`` or ``"6.2"`` (same pure-slip lateral force)."""
+        """``"5.0"`` (MF-Tyre 5.0/5.1), ``"5.2"`` (MF 5.2 / PAC2002), ``"6.1"`` or ``"6.2"``."""
         return VERSIONS[self.fittyp]
 
     @property
     def family(self) -> str:
-        """The equation set: ``"5.2"`` or ``"6.1"`` (MF 6.2 uses the lateral force of 6.1)."""
-        return "5.2" if self.version == "5.2" else "6.1"
+        """The equation set: ``"5.2"`` (MF 5.0 to 5.2) or ``"6.1"`` (MF 6.2 uses the lateral force of 6.1)."""
+        return FAMILIES[self.version]
+
+    @property
+    def shape_factor(self) -> float:
+        """C_y = PCY1 LCY (MF.4); the curve has a peak only for C_y > 1."""
+        return self.coefficients["PCY1"] * self.coefficients["LCY"]
+
+    def scaling_not_one(self) -> dict[str, float]:
+        """The scaling factors of the version's lateral force that are not 1 (name -> value)."""
+        names = SCALING_52 if self.family == "5.2" else SCALING_61
+        return {name: self.coefficients[name] for name in names if self.coefficients[name] != 1.0}
 
     @property
     def nominal_load(self) -> float:
@@ -138,7 +172,10 @@ class MagicFormulaCoefficients:
         return self.coefficients[name]
 
 
-SUPPORTED = "unsupported Magic Formula version (supported: FITTYP 6 or 21 = MF 5.2 / PAC2002, 61 = MF 6.1, 62 = MF 6.2)"
+SUPPORTED = (
+    "unsupported Magic Formula version (supported: FITTYP 5 = MF-Tyre 5.0/5.1, 6, 21 or 52 = MF 5.2 / PAC2002, "
+    "61 = MF 6.1, 62 = MF 6.2)"
+)
 
 
 @dataclass(frozen=True)
@@ -150,8 +187,14 @@ class MagicFormulaTyres:
 
     def __post_init__(self) -> None:
         for axle in ("front", "rear"):
-            if not isinstance(getattr(self, axle), MagicFormulaCoefficients):
-                raise InputError(f"tyre.{axle} = {getattr(self, axle)!r}: expected the coefficients of read_tir")
+            tyre = getattr(self, axle)
+            if not isinstance(tyre, MagicFormulaCoefficients):
+                raise InputError(f"tyre.{axle} = {tyre!r}: expected the coefficients of read_tir")
+            if not tyre.shape_factor > 1:
+                raise InputError(
+                    f"{tyre.source}: PCY1 * LCY = {tyre.shape_factor:g}: a lateral force without a peak "
+                    f"(C_y <= 1) cannot be the {axle} tyre of a car, whose limit is the peak (expected 1 < C_y < 2)"
+                )
 
     @property
     def families(self) -> tuple[str, str]:

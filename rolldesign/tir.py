@@ -1,219 +1,125 @@
-"""Reading Magic Formula tyre property files (``.tir``, TYDEX/MF-Tyre format): an input layer.
+"""Reading Magic Formula tyre property files (``.tir``, TYDEX/MF-Tyre format and its dialects): an input layer.
 
-`read_tir` turns a file into a frozen, validated `MagicFormulaCoefficients`: the version (MF 5.2 /
-PAC2002 or MF 6.1 / 6.2, from ``[MODEL] FITTYP``), the nominal load, the tyre side, the inflation
-pressure and the scaling and lateral coefficients that the version's pure-slip lateral force uses
-(docs/tyres.md, "Magic Formula tyres"; the equations are in `rolldesign.model.magic_formula`).
-
-The format: ``[SECTION]`` headers, ``KEY = value`` lines, ``$`` (or ``!``) comments outside quotes,
-values that are numbers, quoted strings or bare words. Sections this module does not need are read
-and ignored (table lines in them too). Every error is one `InputError` line naming the file, the
-line and the key.
+`read_tir` turns a file into a frozen, validated `MagicFormulaCoefficients`: the version (from
+``[MODEL] FITTYP`` or, without it, ``PROPERTY_FILE_FORMAT``: MF-Tyre 5.0/5.1, MF 5.2 / PAC2002,
+MF 6.1, 6.2), the nominal load, the tyre side, the inflation pressure and the scaling and lateral
+coefficients that the version's pure-slip lateral force uses (docs/tyres.md, "Magic Formula tyres"; the
+equations are in `rolldesign.model.magic_formula`), in TYDEX/ISO signs. The text is parsed by
+`rolldesign.tir_format`, the dialect tables (versions, units, sides, axis systems) are
+`rolldesign.tir_dialects`. An omitted coefficient reads as 0 and a scaling factor as 1 (the MF
+convention; listed in ``defaulted``), except those the force needs (`REQUIRED_52`, `REQUIRED_61`).
+Every error is one `InputError` line naming the file, the line and the key.
 """
 
 from __future__ import annotations
 
 import os
 import re
-from dataclasses import dataclass, field
 from pathlib import Path
 
+from . import tir_dialects
 from .errors import InputError
 from .mf_coefficients import (
     LATERAL_52,
     LATERAL_61,
+    REQUIRED_52,
+    REQUIRED_61,
     SCALING_52,
     SCALING_61,
-    SUPPORTED,
     VERSIONS,
     MagicFormulaCoefficients,
     MagicFormulaTyres,
     parameter_names,
 )
+from .tir_format import PropertyFile, parse, read_text
 
-__all__ = ["MagicFormulaCoefficients", "MagicFormulaTyres", "parameter_names", "read_tir"]
-
-#: The SI spellings accepted in ``[UNITS]`` (lower case); the first is the one error messages name.
-SI_UNITS = {
-    "LENGTH": ("meter", "metre", "meters", "metres", "m"),
-    "FORCE": ("newton", "newtons", "n"),
-    "ANGLE": ("radian", "radians", "rad"),
-    "MASS": ("kg", "kilogram", "kilograms"),
-    "TIME": ("second", "seconds", "sec", "s"),
-    "PRESSURE": ("pascal", "pa"),
-}
-
-_SECTION = re.compile(r"^\[\s*([A-Za-z0-9_]+)\s*\]$")
-_ASSIGNMENT = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)\s*=\s*(.*)$")
-_NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eEdD][+-]?\d+)?$")
+__all__ = ["MagicFormulaCoefficients", "MagicFormulaTyres", "describe", "parameter_names", "read_tir"]
 
 
-@dataclass(frozen=True)
-class _Entry:
-    value: float | str
-    line: int
-
-
-@dataclass
-class _Section:
-    line: int
-    entries: dict[str, _Entry] = field(default_factory=dict)
-
-
-def _strip_comment(text: str) -> str:
-    """``text`` without a ``$``/``!`` comment that is outside quotes."""
-    quote = None
-    for i, ch in enumerate(text):
-        if quote:
-            if ch == quote:
-                quote = None
-        elif ch in "'\"":
-            quote = ch
-        elif ch in "$!":
-            return text[:i]
-    return text
-
-
-def _value(raw: str, where: str) -> float | str:
-    """A number (a Fortran ``D`` exponent allowed), a quoted string or a bare word."""
-    raw = raw.strip()
-    if not raw:
-        raise InputError(f"{where}: missing value (expected a number or a quoted string)")
-    if raw[0] in "'\"":
-        if len(raw) < 2 or raw[-1] != raw[0]:
-            raise InputError(f"{where} = {raw}: unterminated string (expected a closing {raw[0]})")
-        return raw[1:-1].strip()
-    if _NUMBER.match(raw):
-        return float(raw.replace("d", "e").replace("D", "e"))
-    if " " in raw or "\t" in raw:
-        raise InputError(f"{where} = {raw}: expected one number or a quoted string")
-    return raw
-
-
-def _read_text(path: Path) -> str:
-    try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise InputError(f"{path}: no such file") from None
-    except IsADirectoryError:
-        raise InputError(f"{path}: is a directory, expected a tyre property file (.tir)") from None
-    except OSError as exc:
-        raise InputError(f"{path}: cannot read the file ({exc.strerror or exc})") from None
-    except ValueError:
-        raise InputError(f"{str(path)!r}: not a usable file name") from None
-    if b"\0" in raw:
-        line = raw[: raw.index(b"\0")].count(b"\n") + 1
-        raise InputError(f"{path}:{line}: binary data: not a tyre property file (.tir)")
-    try:
-        return raw.decode("utf-8")
-    except UnicodeDecodeError:
-        return raw.decode("latin-1")  # property files are ASCII; tolerate an accented comment
-
-
-def _parse(path: Path, text: str) -> dict[str, _Section]:
-    """Section name (upper case) -> its ``KEY = value`` entries (keys upper case) with line numbers."""
-    sections: dict[str, _Section] = {}
-    current: _Section | None = None
-    for number, raw_line in enumerate(text.splitlines(), start=1):
-        line = _strip_comment(raw_line).strip()
-        if not line:
-            continue
-        header = _SECTION.match(line)
-        if header:
-            name = header.group(1).upper()
-            if name in sections:
-                raise InputError(f"{path}:{number}: section [{name}] repeated (first at line {sections[name].line})")
-            current = sections[name] = _Section(number)
-            continue
-        assignment = _ASSIGNMENT.match(line)
-        if current is None:
-            what = f"{assignment.group(1)} = ..." if assignment else repr(line[:40])
-            raise InputError(f"{path}:{number}: {what} before any [SECTION] header: not a tyre property file (.tir)")
-        if assignment is None:
-            if name in _READ:
-                raise InputError(f"{path}:{number}: [{name}] {line[:40]!r}: expected KEY = value")
-            continue  # a table line ({...} header, rows of numbers) of a section that is ignored
-        key = assignment.group(1).upper()
-        where = f"{path}:{number}: {key}"
-        if key in current.entries:
-            raise InputError(f"{where} repeated in [{name}] (first at line {current.entries[key].line})")
-        current.entries[key] = _Entry(_value(assignment.group(2), where), number)
-    if not sections:
-        raise InputError(f"{path}: no [SECTION] headers: not a tyre property file (.tir)")
-    return sections
-
-
-#: The sections whose lines must all be ``KEY = value``.
-_READ = {"MDI_HEADER", "UNITS", "MODEL", "OPERATING_CONDITIONS", "VERTICAL", "SCALING_COEFFICIENTS"}
-_READ.add("LATERAL_COEFFICIENTS")
-
-
-def _number(path: Path, section: _Section, name: str, key: str, required: bool, default: float | None = None):
-    entry = section.entries.get(key) if section else None
-    if entry is None:
-        if required:
-            raise _missing(path, section, name, key, "")
-        return default
-    if not isinstance(entry.value, float):
-        raise InputError(f"{path}:{entry.line}: [{name}] {key} = {entry.value!r}: expected a number")
-    return entry.value
-
-
-def _missing(path: Path, section: _Section | None, name: str, key: str, why: str) -> InputError:
-    if section is None:
-        return InputError(f"{path}: missing section [{name}] (needed for {key}{why})")
-    return InputError(f"{path}:{section.line}: [{name}] is missing {key}{why}")
-
-
-def _check_units(path: Path, sections: dict[str, _Section]) -> None:
-    units = sections.get("UNITS")
-    if units is None:
-        return  # TYDEX default: SI
-    for key, entry in units.entries.items():
-        accepted = SI_UNITS.get(key)
-        if accepted is None:
-            continue
-        if str(entry.value).lower() not in accepted:
-            raise InputError(
-                f"{path}:{entry.line}: [UNITS] {key} = {entry.value!r}: only SI units are supported "
-                f"(expected {accepted[0]!r})"
-            )
-
-
-def _fittyp(path: Path, sections: dict[str, _Section]) -> int:
-    model = sections.get("MODEL")
-    value = _number(path, model, "MODEL", "FITTYP", True)
-    entry = model.entries["FITTYP"]
-    if value != int(value) or int(value) not in VERSIONS:
-        raise InputError(f"{path}:{entry.line}: [MODEL] FITTYP = {value:g}: {SUPPORTED}")
-    return int(value)
-
-
-def _side(path: Path, sections: dict[str, _Section]) -> float:
-    entry = sections["MODEL"].entries.get("TYRESIDE")
-    if entry is None:
-        return 1.0
-    side = str(entry.value).upper()
-    if side not in ("LEFT", "RIGHT"):
-        raise InputError(f"{path}:{entry.line}: [MODEL] TYRESIDE = {entry.value!r}: expected 'LEFT' or 'RIGHT'")
-    return 1.0 if side == "LEFT" else -1.0
-
-
-def _pressure_ratio(path: Path, sections: dict[str, _Section]) -> float:
+def _pressure_ratio(parsed: PropertyFile, factor: float) -> float:
     """dp_i = (INFLPRES - NOMPRES) / NOMPRES from [OPERATING_CONDITIONS] (or [VERTICAL]); 0 without them."""
     found: dict[str, tuple[float, int]] = {}
     for name in ("OPERATING_CONDITIONS", "VERTICAL"):
-        section = sections.get(name)
         for key in ("INFLPRES", "NOMPRES"):
-            if section is not None and key in section.entries and key not in found:
-                found[key] = (_number(path, section, name, key, True), section.entries[key].line)
+            if key not in found and parsed.has(name, key):
+                found[key] = (parsed.number(name, key) * factor, parsed.line_of(name, key))
     for key, (value, line) in found.items():
         if not value > 0:
-            raise InputError(f"{path}:{line}: {key} = {value:g}: expected a pressure > 0 Pa")
+            raise InputError(f"{parsed.path}:{line}: {key} = {value:g} Pa: expected a pressure > 0 Pa")
     if "NOMPRES" not in found:
         return 0.0
     nominal = found["NOMPRES"][0]
     return (found.get("INFLPRES", (nominal, 0))[0] - nominal) / nominal
+
+
+def _header_checks(parsed: PropertyFile) -> None:
+    file_type = parsed.value("MDI_HEADER", "FILE_TYPE")
+    if file_type is not None and str(file_type).lower() != "tir":
+        line = parsed.line_of("MDI_HEADER", "FILE_TYPE")
+        raise InputError(f"{parsed.path}:{line}: [MDI_HEADER] FILE_TYPE = {file_type!r}: expected 'tir'")
+    lmuv = parsed.number("SCALING_COEFFICIENTS", "LMUV")
+    if lmuv not in (None, 0.0):
+        line = parsed.line_of("SCALING_COEFFICIENTS", "LMUV")
+        raise InputError(
+            f"{parsed.path}:{line}: [SCALING_COEFFICIENTS] LMUV = {lmuv:g}: expected 0 (slip-speed friction "
+            "decay is not modelled)"
+        )
+
+
+def _coefficients(parsed: PropertyFile, fittyp: int, why: str) -> tuple[dict[str, float], list[str]]:
+    """The scaling factors (1 when omitted) and lateral coefficients (0 when omitted, unless required)."""
+    family = "5.2" if VERSIONS[fittyp] in ("5.0", "5.2") else "6.1"
+    values, defaulted = {}, []
+    for key in SCALING_52 if family == "5.2" else SCALING_61:
+        value = parsed.number("SCALING_COEFFICIENTS", key)
+        values[key] = 1.0 if value is None else value
+        defaulted += [key] if value is None else []
+    required = REQUIRED_52 if family == "5.2" else REQUIRED_61
+    for key in LATERAL_52 if family == "5.2" else LATERAL_61:
+        value = parsed.number("LATERAL_COEFFICIENTS", key)
+        if value is None and key in required:
+            line = parsed.line_of("LATERAL_COEFFICIENTS")
+            if line is None:
+                raise InputError(f"{parsed.path}: missing section [LATERAL_COEFFICIENTS] (needed for {key}{why})")
+            raise InputError(f"{parsed.path}:{line}: [LATERAL_COEFFICIENTS] is missing {key}{why}")
+        values[key] = 0.0 if value is None else value
+        defaulted += [key] if value is None else []
+    return values, defaulted
+
+
+def _axis_system(parsed: PropertyFile, values: dict[str, float], notes: list[str]) -> str:
+    """Map the file's axis system to ISO signs (MF.0a); refuse a positive PKY1 nothing explains."""
+    declared = tir_dialects.declared_axis_system(parsed)
+    system = declared[0] if declared else "ISO"
+    negated = tir_dialects.to_iso(values, system)
+    if negated:
+        notes.append(f"{system} axis system: {', '.join(negated)} read with the other sign (MF.0a)")
+    stiffness = values["PKY1"] * values["LKY"]
+    if stiffness >= 0 and values["LKY"] > 0:
+        line = parsed.line_of("LATERAL_COEFFICIENTS", "PKY1")
+        written = values["PKY1"] * (-1 if "PKY1" in negated else 1)
+        if declared:
+            raise InputError(
+                f"{parsed.path}:{line}: PKY1 = {written:g}: the file states the {system} axis system "
+                f"(line {declared[1]}), where PKY1 {'>' if 'PKY1' in negated else '<'} 0 (a tyre's K has one sign)"
+            )
+        raise InputError(
+            f"{parsed.path}:{line}: PKY1 * LKY = {stiffness:g}: expected < 0 (TYDEX/ISO signs, the .tir default: a "
+            "positive slip angle gives a negative F_y); nothing in the file states another axis system (a comment "
+            "line such as '! axis system: adapted ISO' or 'adapted SAE' does; TYRESIDE does not change K's sign)"
+        )
+    return f"{system} (stated at line {declared[1]})" if declared else "ISO (the .tir default)"
+
+
+def _mf50_friction_sign(fittyp: int, values: dict[str, float], notes: list[str]) -> None:
+    """MF-Tyre 5.0 writes D_y with the sign of K_y (B_y > 0): (PDY1, PDY2) -> -(PDY1, PDY2) leaves F_y0 as
+    it is (MF.3b), so such a file is read with a positive friction coefficient."""
+    if fittyp == 5 and values["PDY1"] * values["LMUY"] < 0 and values["PKY1"] * values["LKY"] < 0:
+        notes.append(
+            f"PDY1 = {values['PDY1']:g} < 0 with PKY1 < 0 (MF-Tyre 5.0's sign of D_y): PDY1, PDY2 read with the "
+            "other sign, which leaves F_y unchanged (MF.3b)"
+        )
+        values["PDY1"], values["PDY2"] = -values["PDY1"], -values["PDY2"]
 
 
 def read_tir(path: str | os.PathLike) -> MagicFormulaCoefficients:
@@ -222,70 +128,86 @@ def read_tir(path: str | os.PathLike) -> MagicFormulaCoefficients:
     Parameters
     ----------
     path
-        A ``.tir`` file (TYDEX/MF-Tyre format, SI units, FITTYP 6, 21, 61 or 62).
+        A ``.tir`` file (TYDEX/MF-Tyre format: FITTYP 5, 6, 21, 52, 61 or 62, or without FITTYP a
+        PROPERTY_FILE_FORMAT such as 'PAC2002' or 'MF_05'; any [UNITS]; docs/tyres.md "Dialects").
 
     Returns
     -------
     MagicFormulaCoefficients
+        SI, TYDEX/ISO signs; ``dialect``, ``side``, ``axis_system``, ``defaulted`` and ``notes`` say
+        how the file was read.
 
     Raises
     ------
     InputError
-        One line naming the file, the line and the key: unreadable or not a property file, a unit
-        that is not SI, an unsupported FITTYP, a missing section or coefficient, a value that is not a
-        number, a repeated key, an impossible coefficient.
+        One line naming the file, the line and the key: unreadable or not a property file, an unknown
+        unit, an unsupported version, a missing section or required coefficient, a value that is not a
+        number, a used key given twice with two values, an impossible coefficient.
     """
     if isinstance(path, bool) or not isinstance(path, (str, os.PathLike)):
         raise InputError(f"path = {path!r}: expected the path of a tyre property file (.tir)")
     path = Path(path)
-    sections = _parse(path, _read_text(path))
-    header = sections.get("MDI_HEADER")
-    if header is not None and "FILE_TYPE" in header.entries:
-        entry = header.entries["FILE_TYPE"]
-        if str(entry.value).lower() != "tir":
-            raise InputError(f"{path}:{entry.line}: [MDI_HEADER] FILE_TYPE = {entry.value!r}: expected 'tir'")
-    _check_units(path, sections)
-    fittyp = _fittyp(path, sections)
-    version = VERSIONS[fittyp]
-    why = f" (required by FITTYP {fittyp}, MF {version})"
-    values: dict[str, float] = {}
-    vertical = sections.get("VERTICAL")
-    if vertical is None or "FNOMIN" not in vertical.entries:
-        raise _missing(path, vertical, "VERTICAL", "FNOMIN", why)
-    values["FNOMIN"] = _number(path, vertical, "VERTICAL", "FNOMIN", True)
-    values["SIDE"] = _side(path, sections)
-    scaling = sections.get("SCALING_COEFFICIENTS")
-    lmuv = _number(path, scaling, "SCALING_COEFFICIENTS", "LMUV", False, 0.0)
-    if lmuv != 0:
-        line = scaling.entries["LMUV"].line
-        raise InputError(
-            f"{path}:{line}: [SCALING_COEFFICIENTS] LMUV = {lmuv:g}: expected 0 (slip-speed friction "
-            "decay is not modelled)"
-        )
-    family = "5.2" if version == "5.2" else "6.1"
-    for key in SCALING_52 if family == "5.2" else SCALING_61:
-        values[key] = _number(path, scaling, "SCALING_COEFFICIENTS", key, False, 1.0)
-    lateral = sections.get("LATERAL_COEFFICIENTS")
-    for key in LATERAL_52 if family == "5.2" else LATERAL_61:
-        if lateral is None or key not in lateral.entries:
-            raise _missing(path, lateral, "LATERAL_COEFFICIENTS", key, why)
-        values[key] = _number(path, lateral, "LATERAL_COEFFICIENTS", key, True)
-    if family == "6.1":
-        values["DPI"] = _pressure_ratio(path, sections)
+    parsed = parse(path, read_text(path))
+    _header_checks(parsed)
+    factors = tir_dialects.unit_factors(parsed)
+    fittyp, dialect, notes = tir_dialects.version(parsed)
+    told = f"FITTYP {fittyp}" if dialect.startswith("FITTYP") else dialect.split(" (")[0]
+    why = f" (required by {told}, MF {VERSIONS[fittyp]})"
+    fnomin = parsed.number("VERTICAL", "FNOMIN")
+    if fnomin is None:
+        line = parsed.line_of("VERTICAL")
+        where = f"{path}:{line}: [VERTICAL] is" if line else f"{path}: [VERTICAL] (section) is"
+        raise InputError(f"{where} missing FNOMIN{why}")
+    side, side_written = tir_dialects.side(parsed)
+    if side_written.upper() not in ("LEFT", "RIGHT"):
+        notes.append(f"TYRESIDE = {side_written!r}: read as LEFT (as measured, not mirrored)")
+    values, defaulted = _coefficients(parsed, fittyp, why)
+    values["FNOMIN"], values["SIDE"] = fnomin * factors["FORCE"], side
+    if VERSIONS[fittyp] in ("6.1", "6.2"):
+        values["DPI"] = _pressure_ratio(parsed, factors["PRESSURE"])
+    system = _axis_system(parsed, values, notes)
+    _mf50_friction_sign(fittyp, values, notes)
+    described = {"dialect": dialect, "side": side_written, "axis_system": system}
     try:
-        return MagicFormulaCoefficients(str(path), fittyp, values)
+        return MagicFormulaCoefficients(
+            str(path), fittyp, values, **described, defaulted=tuple(defaulted), notes=tuple(notes)
+        )
     except InputError as exc:
-        raise InputError(_with_line(str(exc), path, sections)) from None
+        raise InputError(_with_line(str(exc), parsed)) from None
 
 
-def _with_line(message: str, path: Path, sections: dict[str, _Section]) -> str:
+def _with_line(message: str, parsed: PropertyFile) -> str:
     """Put the line of the first coefficient a range error names after the file name."""
-    prefix = f"{path}: "
+    prefix = f"{parsed.path}: "
     if not message.startswith(prefix):
         return message
     rest = message[len(prefix) :]
     key = re.match(r"[A-Z0-9_]+", rest)
-    for section in sections.values():
-        if key and key.group(0) in section.entries:
-            return f"{path}:{section.entries[key.group(0)].line}: {rest}"
+    for section, entries in parsed.sections.items():
+        if key and key.group(0) in entries:
+            return f"{parsed.path}:{parsed.line_of(section, key.group(0))}: {rest}"
     return message
+
+
+def describe(coefficients: MagicFormulaCoefficients) -> list[str]:
+    """How a file was read, one line each (``rolldesign tyre`` and a car's tyre report): the dialect and
+    version, the side and axis system, the scaling factors that are not 1, the defaulted coefficients and
+    the reader's notes."""
+    c = coefficients
+    lines = [
+        f"dialect: {c.dialect or f'FITTYP = {c.fittyp}'} -> MF {c.version}"
+        + (f" (the pure-slip lateral force of MF {c.family})" if c.family != c.version else ""),
+        f"tyre side: TYRESIDE = {c.side!r}"
+        + (" (mirrored to the left, (MF.0'))" if c["SIDE"] < 0 else "")
+        + f"; axis system: {c.axis_system}",
+    ]
+    scaling = c.scaling_not_one()
+    lines.append(
+        "scaling factors not 1: " + (", ".join(f"{k} = {v:g}" for k, v in scaling.items()) if scaling else "none")
+    )
+    zero = [k for k in c.defaulted if not k.startswith("L")]
+    one = [k for k in c.defaulted if k.startswith("L")]
+    parts = ([", ".join(zero) + " = 0"] if zero else []) + ([", ".join(one) + " = 1"] if one else [])
+    lines.append("defaulted (omitted in the file): " + ("; ".join(parts) if parts else "none"))
+    lines += [f"note: {note}" for note in c.notes]
+    return lines

@@ -117,25 +117,36 @@ def line_of(text: str, needle: str) -> int:
     [
         (("PKY2 = 1.8\n", ""), r"tyre\.tir:{LAT}: \[LATERAL_COEFFICIENTS\] is missing PKY2 \(required by FITTYP 6"),
         (("FNOMIN = 4500\n", ""), r"tyre\.tir:{VERT}: \[VERTICAL\] is missing FNOMIN"),
-        (("FITTYP = 6", "FITTYP = 5"), r"tyre\.tir:{FIT}: \[MODEL\] FITTYP = 5: unsupported Magic Formula version"),
+        (("FITTYP = 6", "FITTYP = 7"), r"tyre\.tir:{FIT}: \[MODEL\] FITTYP = 7: unsupported Magic Formula version"),
         (("FITTYP = 6", "FITTYP = 6.5"), r"FITTYP = 6\.5: unsupported"),
-        (("FITTYP = 6\n", ""), r"tyre\.tir:{MODEL}: \[MODEL\] is missing FITTYP"),
+        (
+            ("PROPERTY_FILE_FORMAT = 'PAC2002'\nFITTYP = 6\n", ""),
+            r"tyre\.tir:{MODEL}: \[MODEL\] is missing FITTYP \(and PROPERTY_FILE_FORMAT\)",
+        ),
+        (("FITTYP = 6\n", ""), None),  # PROPERTY_FILE_FORMAT = 'PAC2002' tells the version
         (("PDY2 = -0.08", "PDY2 = -0.08 0.1"), r"tyre\.tir:{PDY2}: PDY2 = -0\.08 0\.1: expected one number"),
         (("PDY2 = -0.08", "PDY2 = "), r"tyre\.tir:{PDY2}: PDY2: missing value"),
         (("PDY2 = -0.08", "PDY2 = 'x'"), r"tyre\.tir:{PDY2}: \[LATERAL_COEFFICIENTS\] PDY2 = 'x': expected a number"),
         (("PDY2 = -0.08", "PDY2 = 'x"), r"tyre\.tir:{PDY2}: PDY2 = 'x: unterminated string"),
         (("PDY2 = -0.08", "PDY2 = nan"), r"PDY2 = 'nan': expected a number"),
         (("PDY3 = 2.5", "PDY3 = 2.5\nPDY3 = 2.6"), r"tyre\.tir:{PDY3+1}: PDY3 repeated in \[LATERAL_COEFFICIENTS\]"),
-        (("LENGTH = 'meter'", "LENGTH = 'mm'"), r"tyre\.tir:{LEN}: \[UNITS\] LENGTH = 'mm': only SI units"),
-        (("FORCE = 'newton'", "FORCE = 'kN'"), r"\[UNITS\] FORCE = 'kN': only SI units .*expected 'newton'"),
+        (("LENGTH = 'meter'", "LENGTH = 'meterz'"), r"tyre\.tir:{LEN}: \[UNITS\] LENGTH = 'meterz': not a unit"),
+        (("FORCE = 'newton'", "FORCE = 'meter'"), r"\[UNITS\] FORCE = 'meter': not a unit of force .*'N'"),
         (("FILE_TYPE = 'tir'", "FILE_TYPE = 'tde'"), r"tyre\.tir:2: \[MDI_HEADER\] FILE_TYPE = 'tde': expected 'tir'"),
         (("PKY1 = -16.0", "PKY1 = 16.0"), r"tyre\.tir:{PKY1}: PKY1 \* LKY = 16: expected < 0 \(TYDEX/ISO signs"),
-        (("PCY1 = 1.35", "PCY1 = 0.9"), r"tyre\.tir:{PCY1}: PCY1 \* LCY = 0\.9: expected 1 < C_y < 2"),
+        (("PCY1 = 1.35", "PCY1 = 2.2"), r"tyre\.tir:{PCY1}: PCY1 \* LCY = 2\.2: expected 0 < C_y < 2"),
+        (("PDY1 = 0.95", "PDY1 = -0.95"), r"tyre\.tir:{PDY1}: PDY1 \* LMUY = -0\.9025: expected a friction coeff"),
+        (("LMUY = 0.95", "LMUY = -0.95"), r"tyre\.tir:{LMUY}: LMUY = -0\.95: expected a scaling factor > 0"),
+        (("FNOMIN = 4500", "FNOMIN = 0"), r"tyre\.tir:{VERT+1}: FNOMIN = 0: expected a nominal load > 0"),
+        (("PDY1 = 0.95\n", ""), r"tyre\.tir:{LAT}: \[LATERAL_COEFFICIENTS\] is missing PDY1 \(required by FITTYP 6"),
+        (("FNOMIN = 4500\n", ""), r"tyre\.tir:{VERT}: \[VERTICAL\] is missing FNOMIN"),
         (("FNOMIN = 4500", "FNOMIN = -1"), r"tyre\.tir:{VERT+1}: FNOMIN = -1: expected a nominal load > 0"),
         (("LMUY = 0.95", "LMUY = 0.95\nLMUV = 0.1"), r"\[SCALING_COEFFICIENTS\] LMUV = 0\.1: expected 0"),
         (("[MODEL]", "[MODEL]\nTYRESIDE = 'UP'"), r"TYRESIDE = 'UP': expected 'LEFT' or 'RIGHT'"),
         (("[VERTICAL]", "[VERTICAL]\nthis is not a key"), r"\[VERTICAL\] 'this is not a key': expected KEY = value"),
-        (("[UNITS]", "[MODEL]"), r"section \[MODEL\] repeated \(first at line 3\)"),
+        (("[UNITS]", "[VERTICAL]\nFNOMIN = 4000\n[UNITS]"), r"tyre\.tir:{FNOMIN2}: FNOMIN repeated in \[VERTICAL\] with"),
+        (("[UNITS]", "[VERTICAL]\nFNOMIN = 4.5e3\n[UNITS]"), None),  # the same value twice is one value
+        (("[UNITS]", "[MODEL]"), None),  # a repeated section is one section
     ],
 )
 def test_malformed_files_are_one_line_errors_naming_file_line_and_key(tmp_path, change, pattern):
@@ -150,11 +161,17 @@ def test_malformed_files_are_one_line_errors_naming_file_line_and_key(tmp_path, 
         "PKY1": line_of(text, "PKY1"),
         "PCY1": line_of(text, "PCY1"),
         "PDY3+1": line_of(text, "PDY3") + 1,
+        "FNOMIN2": max((i for i, line in enumerate(text.splitlines(), start=1) if "FNOMIN" in line), default=0),
     }
-    if "PDY2" in text:
-        lines["PDY2"] = line_of(text, "PDY2")
+    for key in ("PDY2", "PDY1", "LMUY"):
+        if key in text:
+            lines[key] = line_of(text, key)
     if "FITTYP" in text:
         lines["FIT"] = line_of(text, "FITTYP")
+    if pattern is None:  # the change is one the reader takes: the same coefficients as the original
+        original = read_tir(write(tmp_path, MF52, "original.tir"))
+        assert dict(read_tir(write(tmp_path, text)).coefficients) == dict(original.coefficients)
+        return
     with pytest.raises(InputError) as error:
         read_tir(write(tmp_path, text))
     message = str(error.value)
@@ -165,13 +182,22 @@ def test_malformed_files_are_one_line_errors_naming_file_line_and_key(tmp_path, 
 
 @pytest.mark.parametrize("cut", [0.3, 0.55, 0.8, 0.97])
 def test_truncated_files_name_what_is_missing(tmp_path, cut):
+    """A cut before a required coefficient is refused naming it; a cut after the required ones reads, with
+    exactly the coefficients it lost listed as defaulted (the MF convention: omitted = 0)."""
     text = EXAMPLE.read_text()
     end = text.index("[LONGITUDINAL_COEFFICIENTS]")
     truncated = text[: int(end * cut)]
     truncated = truncated[: truncated.rfind("\n") + 1]  # cut at a line end (a cut inside a line: below)
-    with pytest.raises(InputError, match=r"passenger\.tir(:\d+)?: .*(missing|is missing)") as error:
-        read_tir(write(tmp_path, truncated, "passenger.tir"))
-    assert "\n" not in str(error.value)
+    kept = set(re.findall(r"^\s*([A-Z0-9_]+)\s*=", truncated, re.M))
+    if not {"FNOMIN", "PCY1", "PDY1", "PKY1", "PKY2", "PKY4"} <= kept:
+        with pytest.raises(InputError, match=r"passenger\.tir(:\d+)?: .*(missing|is missing)") as error:
+            read_tir(write(tmp_path, truncated, "passenger.tir"))
+        assert "\n" not in str(error.value)
+        return
+    c = read_tir(write(tmp_path, truncated, "passenger.tir"))
+    lost = {name for name in parameter_names("6.1")[3:] if name not in kept}
+    assert lost and set(c.defaulted) == lost
+    assert all(c[name] == (1.0 if name.startswith("L") else 0.0) for name in lost)
 
 
 def test_a_file_cut_inside_a_value(tmp_path):
