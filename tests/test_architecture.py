@@ -28,7 +28,10 @@ MAX_LINES = 400
 LAYERS = (
     ("base", ("errors", "units", "interrupts", "output", "progress", "vectorize", "simd_source", "native")),
     # a .tir file and the tyre equations the car inputs read their linear stiffnesses from (docs/tyres.md)
-    ("tyre data", ("mf_coefficients", "tir", "model.geometry", "model.tyre", "model.magic_formula")),
+    (
+        "tyre data",
+        ("mf_coefficients", "tir_format", "tir_dialects", "tir", "model.geometry", "model.tyre", "model.magic_formula"),
+    ),
     (
         "inputs",
         (

@@ -144,7 +144,10 @@ def line_of(text: str, needle: str) -> int:
         (("LMUY = 0.95", "LMUY = 0.95\nLMUV = 0.1"), r"\[SCALING_COEFFICIENTS\] LMUV = 0\.1: expected 0"),
         (("[MODEL]", "[MODEL]\nTYRESIDE = 'UP'"), r"TYRESIDE = 'UP': expected 'LEFT' or 'RIGHT'"),
         (("[VERTICAL]", "[VERTICAL]\nthis is not a key"), r"\[VERTICAL\] 'this is not a key': expected KEY = value"),
-        (("[UNITS]", "[VERTICAL]\nFNOMIN = 4000\n[UNITS]"), r"tyre\.tir:{FNOMIN2}: FNOMIN repeated in \[VERTICAL\] with"),
+        (
+            ("[UNITS]", "[VERTICAL]\nFNOMIN = 4000\n[UNITS]"),
+            r"tyre\.tir:{FNOMIN2}: FNOMIN repeated in \[VERTICAL\] with",
+        ),
         (("[UNITS]", "[VERTICAL]\nFNOMIN = 4.5e3\n[UNITS]"), None),  # the same value twice is one value
         (("[UNITS]", "[MODEL]"), None),  # a repeated section is one section
     ],
