@@ -34,7 +34,10 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(json_safe(result), indent=2))
     else:
+        from .tyre_input import tyre_file_report
+
         print(metrics_report(result, speed, a_y))
+        print("\n".join(["", *tyre_file_report(vehicle)]) if vehicle.tyre is not None else "", end="")
     return 0
 
 

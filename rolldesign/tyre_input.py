@@ -24,7 +24,7 @@ from .mf_coefficients import MagicFormulaTyres
 from .model.geometry import static_wheel_load_front, static_wheel_load_rear
 from .model.magic_formula import stiffnesses
 from .params import Vehicle, checked_value, is_required
-from .tir import read_tir
+from .tir import describe, read_tir
 
 AXLES = ("front", "rear")
 #: Largest relative difference between a given stiffness and the tyre file's that is accepted silently.
@@ -165,3 +165,23 @@ def linear_car(vehicle: Vehicle) -> Vehicle:
     if not isinstance(vehicle.tyre, MagicFormulaTyres):
         return vehicle
     return vehicle.replace(**tyre_stiffnesses(vehicle, vehicle.tyre))
+
+
+def tyre_file_report(vehicle: Vehicle) -> list[str]:
+    """Which of a car's stiffnesses came from which ``.tir`` file at which load, one line per axle, and
+    what each file's reading defaulted or mapped (`rolldesign.tir.describe`); empty without ``.tir`` tyres."""
+    if not isinstance(vehicle.tyre, MagicFormulaTyres):
+        return []
+    derived = tyre_stiffnesses(vehicle, vehicle.tyre)
+    lines = []
+    for axle, load in _static_loads(vehicle).items():
+        tyre = getattr(vehicle.tyre, axle)
+        lines.append(
+            f"{axle} tyre {tyre.source} (MF {tyre.version}): cornering_stiffness_{axle} = "
+            f"{derived[f'cornering_stiffness_{axle}'] / 1e3:.5g} kN/rad and camber_stiffness_{axle} = "
+            f"{derived[f'camber_stiffness_{axle}'] / 1e3:.5g} kN/rad from the file at the static tyre load "
+            f"{float(load) / 1e3:.4g} kN (zero slip and camber)"
+        )
+    for tyre in dict.fromkeys((vehicle.tyre.front, vehicle.tyre.rear)):
+        lines += [f"  {tyre.source}: {line}" for line in describe(tyre)[2:]]
+    return lines

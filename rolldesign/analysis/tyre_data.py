@@ -18,7 +18,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..model import magic_formula
-from ..tir import MagicFormulaCoefficients, read_tir
+from ..tir import MagicFormulaCoefficients, describe, read_tir
 from ..units import to_si
 
 #: Default loads, as multiples of the file's nominal load FNOMIN.
@@ -44,9 +44,11 @@ class TyreCurves:
     peak_friction
         mu_y = D_y / F_z [-] at zero camber (the mean of the largest leftward and rightward force per load).
     peak_slip
-        The slip of the largest leftward force [rad], shape (n,).
+        The slip of the largest leftward force [rad], shape (n,); NaN for a curve without a peak (C_y <= 1).
     slips, forces
         The curves: slip beta [rad], shape (m,), and F_y [N], shape (n, m).
+    zero_slip_force
+        F_y at zero slip and zero camber [N], shape (n,): ply steer and conicity (PHY1, PHY2, PVY1, PVY2).
     """
 
     source: str
@@ -59,10 +61,11 @@ class TyreCurves:
     peak_slip: np.ndarray
     slips: np.ndarray
     forces: np.ndarray
+    zero_slip_force: np.ndarray
 
     def table(self) -> str:
         """The per-load figures as an aligned text table in display units (kN, kN/rad, N/deg, deg)."""
-        header = ("F_z [kN]", "K [kN/rad]", "K [N/deg]", "K_c [kN/rad]", "mu_y [-]", "peak slip [deg]")
+        header = ("F_z [kN]", "K [kN/rad]", "K [N/deg]", "K_c [kN/rad]", "mu_y [-]", "peak slip [deg]", "F_y(0) [N]")
         rows = [
             (
                 f"{load / 1e3:.2f}",
@@ -70,10 +73,16 @@ class TyreCurves:
                 f"{k * math.pi / 180:.0f}",
                 f"{kc / 1e3:.3f}",
                 f"{mu:.3f}",
-                f"{math.degrees(slip):.2f}",
+                f"{math.degrees(slip):.2f}" if math.isfinite(slip) else "none",
+                f"{f0:.1f}",
             )
-            for load, k, kc, mu, slip in zip(
-                self.loads, self.cornering_stiffness, self.camber_stiffness, self.peak_friction, self.peak_slip
+            for load, k, kc, mu, slip, f0 in zip(
+                self.loads,
+                self.cornering_stiffness,
+                self.camber_stiffness,
+                self.peak_friction,
+                self.peak_slip,
+                self.zero_slip_force,
             )
         ]
         widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(header)]
@@ -142,6 +151,8 @@ def tyre_curves(
     figures = np.asarray(figures_of.map(loads.size)(loads, values))  # rows: K, K_c, D+, D-, peak slip
     grid = force_of.map(loads.size * slips.size)
     forces = np.asarray(grid(np.repeat(loads, slips.size), np.tile(slips, loads.size), camber, values))
+    zero_slip = np.asarray(force_of.map(loads.size)(loads, 0.0, 0.0, values)).ravel()
+    peak_slip = figures[4] if coefficients.shape_factor > 1 else np.full(loads.size, math.nan)
     return TyreCurves(
         coefficients.source,
         coefficients.version,
@@ -150,9 +161,10 @@ def tyre_curves(
         figures[0],
         figures[1],
         (figures[2] + figures[3]) / (2 * loads),
-        figures[4],
+        peak_slip,
         slips,
         forces.reshape(loads.size, slips.size),
+        zero_slip,
     )
 
 
@@ -166,7 +178,22 @@ def tyre_report(path, loads=None) -> tuple[TyreCurves, str]:
     curves = tyre_curves(coefficients, loads)
     header = (
         f"{path}: MF {curves.version} (FITTYP {coefficients.fittyp}), "
-        f"FNOMIN = {coefficients.nominal_load / 1e3:.4g} kN;"
-        " per tyre, zero camber, theory-sheet signs (K = dF_y/dbeta, K_c = -dF_y/dgamma at zero slip; mu_y = D_y/F_z)"
+        f"FNOMIN = {coefficients.nominal_load / 1e3:.4g} kN"
+        + (f", LFZO = {coefficients['LFZO']:g} (F'z0 = {nominal_load_scaled(coefficients) / 1e3:.4g} kN)")
+        * (coefficients["LFZO"] != 1.0)
     )
-    return curves, f"{header}\n{curves.table()}"
+    described = "\n".join(describe(coefficients))
+    legend = (
+        "per tyre, as the car's left tyre (the file's, mirrored when TYRESIDE = 'RIGHT'), zero camber, "
+        "theory-sheet signs: K = dF_y/dbeta "
+        "and K_c = -dF_y/dgamma at zero slip, mu_y = D_y/F_z, F_y(0) the force at zero slip and camber "
+        "(ply steer, conicity)"
+    )
+    if coefficients.shape_factor <= 1:
+        legend += f"; C_y = {coefficients.shape_factor:g} <= 1: the force has no peak (no limit on a car)"
+    return curves, f"{header}\n{described}\n{legend}\n{curves.table()}"
+
+
+def nominal_load_scaled(coefficients: MagicFormulaCoefficients) -> float:
+    """F'z0 = FNOMIN LFZO [N] (MF.1)."""
+    return coefficients.nominal_load * coefficients["LFZO"]
