@@ -129,7 +129,8 @@ def test_the_version_table_for_mf6_files(tmp_path, model, fittyp):
         ("FITTYP = 7", r"FITTYP = 7: unsupported Magic Formula version"),
         (  # a used key given twice with two values
             "TYRESIDE = 'RIGHT'\nPROPERTY_FILE_FORMAT = 'PAC2002'",
-            r"tyre\.tir:17: TYRESIDE repeated in \[MODEL\] with another value \(\"'LEFT'\"; first \"'RIGHT'\" at line 12",
+            r"tyre\.tir:17: TYRESIDE repeated in \[MODEL\] with another value "
+            r"\(\"'LEFT'\"; first \"'RIGHT'\" at line 12",
         ),
     ],
 )
