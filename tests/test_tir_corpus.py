@@ -17,8 +17,8 @@ import pytest
 from mf_reference import contact, family_of, numpy_fy, raw_numbers
 
 from rolldesign.analysis.tyre_data import tyre_curves
+from rolldesign.car.tir import read_tir
 from rolldesign.model.magic_formula import stiffnesses
-from rolldesign.tir import read_tir
 
 CORPUS = Path(__file__).parent / "data" / "tir" / "chrono"
 FILES = sorted(CORPUS.glob("*.tir"))

@@ -15,12 +15,12 @@ from mf_reference import contact, numpy_fy, raw_numbers
 
 import rolldesign as rd
 from rolldesign.analysis.tyre_data import tyre_curves
+from rolldesign.car.mf_coefficients import MagicFormulaTyres
+from rolldesign.car.tir import describe, read_tir
 from rolldesign.cli import main
 from rolldesign.errors import InputError
-from rolldesign.mf_coefficients import MagicFormulaTyres
 from rolldesign.model.geometry import static_wheel_load_front
 from rolldesign.model.magic_formula import stiffnesses
-from rolldesign.tir import describe, read_tir
 
 ROOT = Path(__file__).resolve().parents[1]
 SEDAN = ROOT / "tests" / "data" / "tir" / "chrono" / "sedan_tire_Sedan_Pac02Tire.tir"

@@ -13,10 +13,10 @@ import re
 
 import pint
 
-from .errors import InputError
+from ..errors import InputError
+from ..units import registry
 from .mf_coefficients import SUPPORTED, VERSIONS
 from .tir_format import PropertyFile
-from .units import registry
 
 #: ``[MODEL] PROPERTY_FILE_FORMAT`` (upper case, without ``_``, ``-``, ``.`` and spaces) -> the FITTYP it
 #: implies for a file without one; None: the format needs a FITTYP.

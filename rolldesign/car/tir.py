@@ -17,8 +17,8 @@ import os
 import re
 from pathlib import Path
 
+from ..errors import InputError
 from . import tir_dialects
-from .errors import InputError
 from .mf_coefficients import (
     LATERAL_52,
     LATERAL_61,

@@ -1,4 +1,4 @@
-"""The coefficients of a Magic Formula tyre file (frozen, validated): what `rolldesign.tir` reads.
+"""The coefficients of a Magic Formula tyre file (frozen, validated): what `rolldesign.car.tir` reads.
 
 `MagicFormulaCoefficients` holds one ``.tir`` file's pure-slip lateral part (docs/tyres.md, "Magic
 Formula tyres"), `MagicFormulaTyres` those of both axles of a car; `parameter_names` is the order of
@@ -12,7 +12,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
-from .errors import InputError
+from ..errors import InputError
 
 #: FITTYP -> version label (docs/tyres.md, "Dialects"). MF-Tyre 5.0/5.1 (FITTYP 5) has the pure-slip
 #: lateral force of MF 5.2; 52 is the FITTYP MF-Tyre/MF-Swift 6.x write for MF 5.2.
