@@ -75,3 +75,21 @@ def contact(load: float, fnomin: float) -> float:
     """The model's smooth contact load (docs/tyres.md "Load"): (F + sqrt(F^2 + eps^2))/2, eps = 1e-3 F_z0."""
     eps = 1e-3 * fnomin
     return (load + math.sqrt(load**2 + eps**2)) / 2
+
+
+def zero_slip_slope_52(p: dict[str, float], fz: float) -> float:
+    """dF_y0/dalpha at alpha = 0, zero camber, MF 5.2, from docs/tyres.md (MF.21)."""
+
+    def c(name):
+        return p.get(name, 1.0 if name.startswith("L") else 0.0)
+
+    fz0 = c("FNOMIN") * c("LFZO")
+    dfz = (fz - fz0) / fz0
+    sh = (c("PHY1") + c("PHY2") * dfz) * c("LHY")
+    d = (c("PDY1") + c("PDY2") * dfz) * c("LMUY") * fz
+    cy = c("PCY1") * c("LCY")
+    k = c("PKY1") * fz0 * math.sin(2 * math.atan(fz / (c("PKY2") * fz0))) * c("LKY")
+    e = min((c("PEY1") + c("PEY2") * dfz) * (1 - c("PEY3") * math.copysign(1.0, sh)) * c("LEY"), 1.0)
+    u = k / (cy * d) * sh
+    w = u - e * (u - math.atan(u))
+    return k * math.cos(cy * math.atan(w)) / (1 + w * w) * (1 - e * u * u / (1 + u * u))

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from mf_reference import contact, family_of, numpy_fy, raw_numbers
+from mf_reference import contact, family_of, numpy_fy, raw_numbers, zero_slip_slope_52
 
 from rolldesign.analysis.tyre_data import tyre_curves
 from rolldesign.car.tir import read_tir
@@ -43,6 +43,7 @@ def test_every_chrono_file_reads_with_the_hand_written_stiffness_and_zero_slip_f
     slope = (f_plus - f_minus) / (2 * h)  # dF_y0/dalpha at alpha = 0 (ISO sign); the sheet's K is -slope (MF.0)
     k, _ = stiffnesses(c, p["FNOMIN"])
     assert k == pytest.approx(-slope, rel=1e-7)
+    assert k == pytest.approx(-zero_slip_slope_52(p, fz), rel=1e-12)  # (MF.21), the closed form of that slope
     f0, _ = numpy_fy(p, family, 0.0, fz)  # ply steer and conicity: the force at zero slip and camber
     curves = tyre_curves(c, loads=[p["FNOMIN"]], slips=[0.0, 0.05])
     assert curves.forces[0, 0] == pytest.approx(float(f0), rel=1e-9, abs=1e-9 * p["FNOMIN"])
